@@ -1,0 +1,170 @@
+"""Command line: ``lumbar-fmu`` (see ``shared/spec/fmu-interface.md`` for the contract)."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from . import __version__
+from . import constants as C
+from .subjects import SUBJECT_NAMES
+
+
+def _table(rows: list[list[str]], header: list[str]) -> str:
+    widths = [max(len(str(r[i])) for r in rows + [header]) for i in range(len(header))]
+    line = "  ".join(h.rjust(w) for h, w in zip(header, widths))
+    out = [line, "-" * len(line)]
+    out += ["  ".join(str(c).rjust(w) for c, w in zip(r, widths)) for r in rows]
+    return "\n".join(out)
+
+
+def print_loads(peak: dict, risk: float, subject: str, extra: list[str]) -> None:
+    rows = [[j, f"{v['Fz']:.0f}", f"{v['t_Fz'] * 1e3:.1f}", f"{v['Fx']:.0f}", f"{v['My']:.1f}"]
+            for j, v in peak.items()]
+    print(_table(rows, ["joint", "Fz peak (N)", "t (ms)", "Fx peak (N)", "My peak (N m)"]))
+    print(f"T12/L1 fracture risk ({subject}): {risk:.1%} at {peak['T12L1']['Fz']:.0f} N")
+    for line in extra:
+        print(line)
+
+
+def cmd_run(a) -> int:
+    from .simulate import run
+
+    r = run(a.pulse, subject=a.subject, activation=a.activation, duration=a.duration, dt=a.dt,
+            units=a.units, accelerometer_input=a.accelerometer_input)
+    if a.plot:
+        r.plot(a.plot)
+    j = r.to_json()
+    if a.json:
+        print(json.dumps(j, indent=2))
+    else:
+        faa = j["faa_25_562_lumbar"]
+        print(f"{r.subject}, activation {r.activation}, pulse {r.pulse.name} "
+              f"({r.pulse.peak_az / C.GRAVITY:.1f} g, {r.pulse.duration * 1e3:.0f} ms), "
+              f"{j['duration_s'] * 1e3:.0f} ms at dt {r.dt * 1e6:.0f} us")
+        print_loads(j["peak"], r.risk_t12l1, r.subject, [
+            f"DRIz: {r.driz:.2f} (about 5 % risk at {C.DRI_5PCT:g}; AEP-55 limit {C.DRI_AEP55_LIMIT:g})",
+            f"lumbar load peak (L5/S1): {r.lumbar_load_peak:.0f} N, 14 CFR 25.562 limit "
+            f"{C.FAA_LUMBAR_LIMIT:.0f} N: {'pass' if faa['pass'] else 'FAIL'}",
+            *[f"warning: {w}" for w in j["warnings"]],
+            *([f"plot: {a.plot}"] if a.plot else []),
+        ])
+    return 0
+
+
+def cmd_experiment(a) -> int:
+    from .experiments import sacral_displacement
+
+    r = sacral_displacement(a.case, peak_mm=a.peak_mm, subject=a.subject, activation=a.activation)
+    if a.plot:
+        from .plotting import plot_experiment
+
+        plot_experiment(r, a.plot)
+    j = r.to_json()
+    if a.json:
+        print(json.dumps(j, indent=2))
+    else:
+        print(f"potted spine, {r.subject}, case {r.case}: sacral displacement D = "
+              f"{r.peak_displacement * 1e3:.3f} mm (sin^2 pulse, 24 ms)")
+        print_loads(j["peak"], r.risk, r.subject,
+                    [f"strain energy at the T12/L1 peak: {r.energy_at_peak:.2f} J"]
+                    + ([f"seed targets: {j['targets']}"] if j["targets"] else [])
+                    + ([f"plot: {a.plot}"] if a.plot else []))
+    return 0
+
+
+def cmd_pulses(a) -> int:
+    from .pulses import LIBRARY
+
+    items = [p.describe() for p in LIBRARY.values()]
+    if a.json:
+        print(json.dumps({"pulses": items}, indent=2))
+    else:
+        rows = [[p["name"], f"{p['peak_az_g']:.1f}", f"{p['duration_s'] * 1e3:.0f}",
+                 f"{p['delta_v_mps']:.2f}", p["description"]] for p in items]
+        print(_table(rows, ["name", "peak az (g)", "ms", "dv (m/s)", "what it is"]))
+        print("\nparametric: halfsine:<g>g:<ms>ms, triangle:<g>g:<rise_ms>ms:<ms>ms; or a CSV "
+              "file with a header time,az (s, m/s2; --units g)")
+    return 0
+
+
+def cmd_build(a) -> int:
+    from .fmu_build import build_all
+
+    paths = build_all(a.out)
+    if a.json:
+        print(json.dumps({"fmus": [str(p) for p in paths]}, indent=2))
+    else:
+        for p in paths:
+            print(f"wrote {p}")
+    return 0
+
+
+def cmd_demo(a) -> int:
+    from .demo import demo
+
+    return demo(a.out, as_json=a.json)
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="lumbar-fmu", description="Lumbar spine occupant model for "
+                                "vertical impact: joint loads T11/T12-L5/S1 and injury risk.")
+    p.add_argument("--version", action="version", version=f"lumbar-fmu {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    d = sub.add_parser("demo", help="build the FMU, run it in fmpy on a standard pulse, print loads "
+                       "and risk, save a plot")
+    d.add_argument("--out", default="lumbar_fmu_demo", help="output folder (default lumbar_fmu_demo)")
+    d.add_argument("--json", action="store_true")
+    d.set_defaults(func=cmd_demo)
+
+    b = sub.add_parser("build", help="write LumbarSpine.fmu")
+    b.add_argument("--out", default=".", help="output folder (default .)")
+    b.add_argument("--json", action="store_true")
+    b.set_defaults(func=cmd_build)
+
+    r = sub.add_parser("run", help="run the seated occupant on a seat-pan pulse")
+    r.add_argument("--pulse", default="faa-25.562-b1",
+                   help="halfsine:<g>g:<ms>ms, triangle:<g>g:<rise_ms>ms:<ms>ms, a named pulse "
+                        "(lumbar-fmu pulses) or a CSV file time,az (default faa-25.562-b1)")
+    r.add_argument("--subject", default="M50", choices=SUBJECT_NAMES)
+    r.add_argument("--activation", default="none", help="none (bare spine)")
+    r.add_argument("--duration", type=float, default=None,
+                   help="run length (s); default the pulse plus 150 ms")
+    r.add_argument("--units", default="si", choices=("si", "g"), help="units of a CSV pulse")
+    r.add_argument("--dt", type=float, default=None, help="internal step (s); default the model's")
+    r.add_argument("--accelerometer-input", action="store_true",
+                   help="the pulse includes gravity (+1 g at rest)")
+    r.add_argument("--json", action="store_true", help="print one JSON object")
+    r.add_argument("--plot", metavar="FILE.png", help="save joint-force histories and the risk curve")
+    r.set_defaults(func=cmd_run)
+
+    e = sub.add_parser("experiment", help="the seed study's experiments")
+    e.add_argument("name", choices=("sacral-displacement",))
+    e.add_argument("--case", default="subfailure", choices=("subfailure", "failure"))
+    e.add_argument("--peak-mm", type=float, default=None, help="peak sacral displacement D (mm)")
+    e.add_argument("--subject", default="M50", choices=SUBJECT_NAMES)
+    e.add_argument("--activation", default="none", help="none: the osteoligamentous spine")
+    e.add_argument("--json", action="store_true")
+    e.add_argument("--plot", metavar="FILE.png")
+    e.set_defaults(func=cmd_experiment)
+
+    ps = sub.add_parser("pulses", help="list the named standard pulses")
+    ps.add_argument("--json", action="store_true")
+    ps.set_defaults(func=cmd_pulses)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (ValueError, FileNotFoundError, RuntimeError) as exc:
+        print(f"lumbar-fmu {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
+
+

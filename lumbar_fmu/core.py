@@ -1,0 +1,150 @@
+"""The simulation core: one occupant model, its integrator state and its running peaks.
+
+The Python API (``simulate.py``), the command line and the FMU all drive this class; none of them
+integrates anything itself. The state is plain arrays, so it can be saved, restored and serialised
+(FMI get/set/serialise FMU state) exactly.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import constants as C
+from .equilibrium import static_equilibrium
+from .integrator import advance, prime, track_update
+from .layout import (
+    IQ, IV, NOUT, NQ, NSTATE, NTRACK, OPT_ACCEL_INPUT, OPT_G, TR_PEAK_FX, TR_PEAK_FZ, TR_PEAK_MY,
+    TR_MAX_COMPRESSION, NJ,
+)
+from .model import Model
+
+
+@dataclass
+class CoreState:
+    """A complete snapshot of the integrator (what FMI get/set FMU state saves)."""
+
+    t: float
+    y: np.ndarray
+    track: np.ndarray
+    acc: np.ndarray
+    out: np.ndarray
+
+    def copy(self) -> "CoreState":
+        return CoreState(self.t, self.y.copy(), self.track.copy(), self.acc.copy(), self.out.copy())
+
+    def to_bytes(self) -> bytes:
+        """Serialise to bytes (little-endian float64: t, y, track, acc, out)."""
+        return np.concatenate([[self.t], self.y, self.track, self.acc, self.out]).astype("<f8").tobytes()
+
+    @classmethod
+    def from_bytes(cls, data: bytes) -> "CoreState":
+        a = np.frombuffer(data, dtype="<f8")
+        n = 1 + NSTATE + NTRACK + NQ + NOUT
+        if a.size != n:
+            raise ValueError(f"serialised state has {a.size} values, expected {n}")
+        i = 1
+        y = a[i:i + NSTATE].copy()
+        i += NSTATE
+        track = a[i:i + NTRACK].copy()
+        i += NTRACK
+        acc = a[i:i + NQ].copy()
+        i += NQ
+        return cls(float(a[0]), y, track, acc, a[i:i + NOUT].copy())
+
+
+class Simulation:
+    """An occupant model at static equilibrium, advanced by the Numba integrator.
+
+    ``dt`` is the internal step (s); ``advance`` takes any whole number of steps with an input
+    table, ``advance_hold`` takes one host communication step with the input held constant.
+    """
+
+    def __init__(self, model: Model, dt: float | None = None):
+        dt = C.DEFAULT_DT[model.boundary] if dt is None else dt
+        if not (np.isfinite(dt) and 1e-7 <= dt <= 2e-4):
+            raise ValueError(f"internal step {dt!r} s outside the accepted range 1e-7 to 2e-4 s")
+        self.q_static, self.model = static_equilibrium(model)
+        self.dt = float(dt)
+        self.accelerometer_input = bool(model.opt[OPT_ACCEL_INPUT])
+        self.gravity = float(model.opt[OPT_G])
+        self._hold = np.zeros((2, 2))
+        self.reset()
+
+    # -- state -------------------------------------------------------------------------------
+    def reset(self) -> None:
+        """Back to t = 0 at static equilibrium, running peaks at their static values."""
+        y = np.zeros(NSTATE)
+        y[IQ:IQ + NQ] = self.q_static
+        y[IV:IV + NQ] = 0.0
+        acc = np.zeros(NQ)
+        out = np.zeros(NOUT)
+        prime(y, acc, out, 0.0, *self.model.arrays)
+        track = np.zeros(NTRACK)
+        track[TR_PEAK_FZ:TR_PEAK_FZ + NJ] = -np.inf
+        track[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ] = -np.inf
+        track_update(track, out, 0.0, 0.0, 0.0)
+        self.state = CoreState(0.0, y, track, acc, out)
+        self.static_out = out.copy()
+
+    def get_state(self) -> CoreState:
+        return self.state.copy()
+
+    def set_state(self, state: CoreState) -> None:
+        self.state = state.copy()
+
+    @property
+    def t(self) -> float:
+        return self.state.t
+
+    @property
+    def out(self) -> np.ndarray:
+        """Instantaneous outputs at the current time (layout OUT_*)."""
+        return self.state.out
+
+    @property
+    def track(self) -> np.ndarray:
+        """Running peaks since t = 0 (layout TR_*)."""
+        return self.state.track
+
+    # -- stepping ----------------------------------------------------------------------------
+    def kinematic(self, az):
+        """Seat input as kinematic acceleration (0 at rest): removes gravity for accelerometer input."""
+        return az - self.gravity if self.accelerometer_input else az
+
+    def advance(self, ain: np.ndarray, dt: float | None = None, rec: np.ndarray | None = None,
+                rec_stride: int = 1) -> int:
+        """Advance ``len(ain) - 1`` steps; ``ain[k]`` = (az, ax) kinematic, at the step times.
+
+        Returns 0, or the 1-based step where the state stopped being finite.
+        """
+        dt = self.dt if dt is None else dt
+        n = ain.shape[0] - 1
+        s = self.state
+        if rec is None:
+            rec = np.zeros((0, NOUT))
+        status = advance(s.y, s.track, s.acc, s.out, s.t, dt, n, ain, *self.model.arrays,
+                         C.DRI_OMEGA, C.DRI_ZETA, rec, rec_stride)
+        s.t = s.t + n * dt
+        return int(status)
+
+    def advance_hold(self, h: float, az: float, ax: float) -> int:
+        """One communication step of ``h`` seconds with the inputs held (zero-order hold).
+
+        The step is split into the fewest equal internal steps no longer than ``dt``.
+        """
+        n = max(1, int(np.ceil(h / self.dt - 1e-9)))
+        if self._hold.shape[0] != n + 1:
+            self._hold = np.zeros((n + 1, 2))
+        self._hold[:, 0] = az
+        self._hold[:, 1] = ax
+        t_end = self.state.t + h
+        status = self.advance(self._hold, h / n)
+        self.state.t = t_end
+        return status
+
+    def peaks(self) -> dict[str, np.ndarray]:
+        """Running peaks: Fz (max compression), Fx and My (largest magnitude, signed), per joint."""
+        tr = self.state.track
+        return {"Fz": tr[TR_PEAK_FZ:TR_PEAK_FZ + NJ].copy(), "Fx": tr[TR_PEAK_FX:TR_PEAK_FX + NJ].copy(),
+                "My": tr[TR_PEAK_MY:TR_PEAK_MY + NJ].copy()}

@@ -1,0 +1,299 @@
+"""Equations of motion of the planar lumbar occupant (Numba kernels on flat arrays).
+
+Each body has (x, z, pitch) about its CG, world frame, x anterior, z superior, pitch positive in
+flexion. A body-frame vector r maps to world as R(theta) r = (r_x cos + r_z sin, -r_x sin + r_z cos).
+The torque of a world force F applied at a world lever r is r_z F_x - r_x F_z (positive = flexion).
+
+Joint j joins body j (lower) and j + 1 (upper). Its deformation is the displacement of the upper
+body's joint point relative to the lower body's, in the lower body's joint frame (tilted by alpha):
+u_x (anterior shear) and u_z (compression delta = -u_z), and the relative pitch phi. The joint loads
+are the element's internal loads in that frame: ``Fz`` compression positive, ``Fx`` positive when it
+resists anterior displacement of the upper body, ``My`` positive when it resists flexion. Forces act
+at the same material point on both bodies, so the elastic part is exactly conservative.
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from .layout import (
+    ABDOMEN, CP_CN, CP_CT, CP_KN, CP_KT, CP_RX, CP_RZ, CP_X0, CP_Z0, JG_ALPHA, JG_CA, JG_SA, JG_RLO_X,
+    JG_RLO_Z, JG_RUP_X, JG_RUP_Z, JL_CAX, JL_CB, JL_CS, JL_KB, JL_KB0, JL_KC, JL_KS, JL_KT,
+    JL_PHI0, JL_PHIREF, JL_TOE, MODE_POTTED, NB, NJ, OPT_G, OPT_MODE, OPT_MU, OPT_POSTURE_C, OPT_POSTURE_K, OPT_TORSO_RX, OPT_TORSO_RZ,
+    OUT_COMPRESSION, OUT_DRIVER_Z, OUT_FX, OUT_FZ, OUT_MY,
+    OUT_PELVIS_AZ, OUT_SEAT_FZ, OUT_TORSO_AZ, SACRUM, T11, TI_BODY, TI_C, TI_D0X, TI_D0Z, TI_K,
+    TI_RX, TI_RZ,
+)
+
+
+@njit(cache=True, inline="always")
+def axial_force(delta, kc, toe, kt):
+    """Elastic axial force (N, compression positive) at compression ``delta`` (m).
+
+    Tension (delta < 0): linear, stiffness ``kt``. Compression: a toe over ``toe`` metres in which the
+    tangent stiffness ramps linearly from ``kt`` to ``kc``, then linear with stiffness ``kc``. C1.
+    """
+    if delta <= 0.0:
+        return kt * delta
+    if delta < toe:
+        return kt * delta + 0.5 * (kc - kt) * delta * delta / toe
+    return kc * delta - 0.5 * (kc - kt) * toe
+
+
+@njit(cache=True, inline="always")
+def axial_energy(delta, kc, toe, kt):
+    """Strain energy (J) of ``axial_force`` at compression ``delta``."""
+    if delta <= 0.0:
+        return 0.5 * kt * delta * delta
+    if delta < toe:
+        return 0.5 * kt * delta * delta + (kc - kt) * delta ** 3 / (6.0 * toe)
+    e_toe = 0.5 * kt * toe * toe + (kc - kt) * toe * toe / 6.0
+    f_toe = kc * toe - 0.5 * (kc - kt) * toe
+    d = delta - toe
+    return e_toe + f_toe * d + 0.5 * kc * d * d
+
+
+@njit(cache=True, inline="always")
+def bending_moment(phi, kb, kb0, phiref):
+    """Elastic flexion moment (N m) at relative pitch ``phi`` (rad, flexion positive).
+
+    Linear with stiffness ``kb`` when ``phiref`` <= 0; otherwise the L5/S1 law
+    k0 phi + (kb - k0) phi^3 / (3 phiref^2), whose tangent stiffness reaches ``kb`` at ``phiref``.
+    """
+    if phiref <= 0.0:
+        return kb * phi
+    return kb0 * phi + (kb - kb0) * phi * phi * phi / (3.0 * phiref * phiref)
+
+
+@njit(cache=True, inline="always")
+def bending_energy(phi, kb, kb0, phiref):
+    """Strain energy (J) of ``bending_moment``."""
+    if phiref <= 0.0:
+        return 0.5 * kb * phi * phi
+    return 0.5 * kb0 * phi * phi + (kb - kb0) * phi ** 4 / (12.0 * phiref * phiref)
+
+
+FAST = {"contract", "arcp", "nsz", "reassoc"}  # no nnan/ninf: the integrator checks finiteness
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def cos_sin(x):
+    """(cos x, sin x): Taylor polynomials to x^12 / x^13 for |x| < 0.5 rad (error < 1e-15, ten
+    times cheaper than the libm calls), libm beyond."""
+    if abs(x) < 0.5:
+        x2 = x * x
+        c = 1.0 / 479001600
+        c = -1.0 / 3628800 + x2 * c
+        c = 1.0 / 40320 + x2 * c
+        c = -1.0 / 720 + x2 * c
+        c = 1.0 / 24 + x2 * c
+        c = -0.5 + x2 * c
+        c = 1.0 + x2 * c
+        s = 1.0 / 6227020800
+        s = -1.0 / 39916800 + x2 * s
+        s = 1.0 / 362880 + x2 * s
+        s = -1.0 / 5040 + x2 * s
+        s = 1.0 / 120 + x2 * s
+        s = -1.0 / 6 + x2 * s
+        s = x * (1.0 + x2 * s)
+        return c, s
+    return math.cos(x), math.sin(x)
+
+
+@njit(cache=True, fastmath=FAST, error_model="numpy")
+def evaluate(q, v, drv, drv_acc, mass, imass, jg, jl, ties, cps, opt, acc, out, work):
+    """Accelerations ``acc`` (3 NB) and outputs ``out`` at positions ``q`` and velocities ``v``.
+
+    ``drv`` = (z, vz, x, vx) of the driver: the seat pan (seated) or the sacrum's axial
+    displacement (potted). ``drv_acc`` is its vertical acceleration (m/s^2). ``mass`` holds
+    (m, m, I) per body; ``imass`` its inverse on free DOF and 0 on fixed or driven ones. ``work``
+    is a scratch buffer of NWORK values.
+    """
+    g = opt[OPT_G]
+    potted = opt[OPT_MODE] == MODE_POTTED
+    for b in range(NB):
+        acc[3 * b] = 0.0
+        acc[3 * b + 1] = -mass[3 * b] * g
+        acc[3 * b + 2] = 0.0
+        c, s = cos_sin(q[3 * b + 2])
+        work[b] = c
+        work[NB + b] = s
+
+    # intervertebral joints
+    for j in range(NJ):
+        lo = j
+        up = j + 1
+        cl = work[lo]
+        sl = work[NB + lo]
+        cu = work[up]
+        su = work[NB + up]
+        rlx = jg[j, JG_RLO_X] * cl + jg[j, JG_RLO_Z] * sl
+        rlz = -jg[j, JG_RLO_X] * sl + jg[j, JG_RLO_Z] * cl
+        rux = jg[j, JG_RUP_X] * cu + jg[j, JG_RUP_Z] * su
+        ruz = -jg[j, JG_RUP_X] * su + jg[j, JG_RUP_Z] * cu
+        dx = q[3 * up] + rux - q[3 * lo] - rlx
+        dz = q[3 * up + 1] + ruz - q[3 * lo + 1] - rlz
+        wl = v[3 * lo + 2]
+        wu = v[3 * up + 2]
+        ddx = v[3 * up] + wu * ruz - v[3 * lo] - wl * rlz
+        ddz = v[3 * up + 1] - wu * rux - v[3 * lo + 1] + wl * rlx
+        # joint frame: lower body pitch plus the joint's axial tilt alpha
+        cb = cl * jg[j, JG_CA] - sl * jg[j, JG_SA]
+        sb = sl * jg[j, JG_CA] + cl * jg[j, JG_SA]
+        ux = dx * cb - dz * sb
+        uz = dx * sb + dz * cb
+        uxd = ddx * cb - ddz * sb - wl * uz
+        uzd = ddx * sb + ddz * cb + wl * ux
+        delta = -uz
+        phi = q[3 * up + 2] - q[3 * lo + 2] - jl[j, JL_PHI0]
+        fz = axial_force(delta, jl[j, JL_KC], jl[j, JL_TOE], jl[j, JL_KT]) - jl[j, JL_CAX] * uzd
+        fx = jl[j, JL_KS] * ux + jl[j, JL_CS] * uxd
+        my = (bending_moment(phi, jl[j, JL_KB], jl[j, JL_KB0], jl[j, JL_PHIREF])
+              + jl[j, JL_CB] * (wu - wl))
+        out[OUT_FZ + j] = fz
+        out[OUT_FX + j] = fx
+        out[OUT_MY + j] = my
+        out[OUT_COMPRESSION + j] = delta
+        # force on the upper body at its joint point: Fz e_z - Fx e_x
+        fux = fz * sb - fx * cb
+        fuz = fz * cb + fx * sb
+        acc[3 * up] += fux
+        acc[3 * up + 1] += fuz
+        acc[3 * up + 2] += ruz * fux - rux * fuz - my
+        acc[3 * lo] -= fux
+        acc[3 * lo + 1] -= fuz
+        acc[3 * lo + 2] += -(rlz + dz) * fux + (rlx + dx) * fuz + my
+
+    # trunk postural stiffness: a moment between the pelvis and T11/torso (zero at reference)
+    mp = (opt[OPT_POSTURE_K] * (q[3 * T11 + 2] - q[3 * SACRUM + 2])
+          + opt[OPT_POSTURE_C] * (v[3 * T11 + 2] - v[3 * SACRUM + 2]))
+    acc[3 * T11 + 2] -= mp
+    acc[3 * SACRUM + 2] += mp
+
+    # abdominal ties (linear spring-dampers, abdomen to a point on a vertebra or the pelvis)
+    a = ABDOMEN
+    for k in range(ties.shape[0]):
+        b = int(ties[k, TI_BODY])
+        c = work[b]
+        s = work[NB + b]
+        rx = ties[k, TI_RX] * c + ties[k, TI_RZ] * s
+        rz = -ties[k, TI_RX] * s + ties[k, TI_RZ] * c
+        ex = q[3 * a] - q[3 * b] - rx - ties[k, TI_D0X]
+        ez = q[3 * a + 1] - q[3 * b + 1] - rz - ties[k, TI_D0Z]
+        w = v[3 * b + 2]
+        exd = v[3 * a] - v[3 * b] - w * rz
+        ezd = v[3 * a + 1] - v[3 * b + 1] + w * rx
+        fx = ties[k, TI_K] * ex + ties[k, TI_C] * exd
+        fz = ties[k, TI_K] * ez + ties[k, TI_C] * ezd
+        acc[3 * a] -= fx
+        acc[3 * a + 1] -= fz
+        acc[3 * b] += fx
+        acc[3 * b + 1] += fz
+        acc[3 * b + 2] += rz * fx - rx * fz
+
+    # seat contact (compression only; the fore-aft restraint is Coulomb-limited)
+    seat_fz = 0.0
+    if not potted:
+        c = work[SACRUM]
+        s = work[NB + SACRUM]
+        w = v[3 * SACRUM + 2]
+        for k in range(cps.shape[0]):
+            rx = cps[k, CP_RX] * c + cps[k, CP_RZ] * s
+            rz = -cps[k, CP_RX] * s + cps[k, CP_RZ] * c
+            pz = q[3 * SACRUM + 1] + rz
+            vpz = v[3 * SACRUM + 1] - w * rx
+            pen = cps[k, CP_Z0] + drv[0] - pz
+            fn = 0.0
+            ft = 0.0
+            if pen > 0.0:
+                fn = cps[k, CP_KN] * pen + cps[k, CP_CN] * (drv[1] - vpz)
+                if fn < 0.0:
+                    fn = 0.0
+                px = q[3 * SACRUM] + rx
+                vpx = v[3 * SACRUM] + w * rz
+                ft = -(cps[k, CP_KT] * (px - cps[k, CP_X0] - drv[2]) + cps[k, CP_CT] * (vpx - drv[3]))
+                lim = opt[OPT_MU] * fn
+                if ft > lim:
+                    ft = lim
+                elif ft < -lim:
+                    ft = -lim
+            acc[3 * SACRUM] += ft
+            acc[3 * SACRUM + 1] += fn
+            acc[3 * SACRUM + 2] += rz * ft - rx * fn
+            seat_fz += fn
+    out[OUT_SEAT_FZ] = seat_fz
+
+    for i in range(3 * NB):
+        acc[i] *= imass[i]
+    if potted:
+        acc[3 * SACRUM + 1] = drv_acc
+
+    # torso point on T11 and pelvis accelerations
+    c = work[T11]
+    s = work[NB + T11]
+    rx = opt[OPT_TORSO_RX] * c + opt[OPT_TORSO_RZ] * s
+    rz = -opt[OPT_TORSO_RX] * s + opt[OPT_TORSO_RZ] * c
+    w = v[3 * T11 + 2]
+    out[OUT_TORSO_AZ] = acc[3 * T11 + 1] - acc[3 * T11 + 2] * rx - w * w * rz
+    out[OUT_PELVIS_AZ] = acc[3 * SACRUM + 1]
+    out[OUT_DRIVER_Z] = drv[0]
+    # OUT_ENERGY and OUT_DRI_X are filled by the integrator, which owns those states
+    return seat_fz
+
+
+@njit(cache=True)
+def potential_energy(q, drv, mass, imass, jg, jl, ties, cps, opt):
+    """Elastic plus gravitational potential energy (J) at positions ``q``; for conservation checks.
+
+    Valid while the seat contact is closed and its fore-aft restraint is below its Coulomb limit.
+    """
+    g = opt[OPT_G]
+    e = 0.0
+    for b in range(NB):
+        if imass[3 * b] + imass[3 * b + 1] > 0.0:
+            e += mass[3 * b] * g * q[3 * b + 1]
+    for j in range(NJ):
+        lo = j
+        up = j + 1
+        tl = q[3 * lo + 2]
+        tu = q[3 * up + 2]
+        cl = math.cos(tl)
+        sl = math.sin(tl)
+        cu = math.cos(tu)
+        su = math.sin(tu)
+        rlx = jg[j, JG_RLO_X] * cl + jg[j, JG_RLO_Z] * sl
+        rlz = -jg[j, JG_RLO_X] * sl + jg[j, JG_RLO_Z] * cl
+        rux = jg[j, JG_RUP_X] * cu + jg[j, JG_RUP_Z] * su
+        ruz = -jg[j, JG_RUP_X] * su + jg[j, JG_RUP_Z] * cu
+        dx = q[3 * up] + rux - q[3 * lo] - rlx
+        dz = q[3 * up + 1] + ruz - q[3 * lo + 1] - rlz
+        beta = tl + jg[j, JG_ALPHA]
+        ux = dx * math.cos(beta) - dz * math.sin(beta)
+        uz = dx * math.sin(beta) + dz * math.cos(beta)
+        e += axial_energy(-uz, jl[j, JL_KC], jl[j, JL_TOE], jl[j, JL_KT])
+        e += 0.5 * jl[j, JL_KS] * ux * ux
+        e += bending_energy(tu - tl - jl[j, JL_PHI0], jl[j, JL_KB], jl[j, JL_KB0], jl[j, JL_PHIREF])
+    dp = q[3 * T11 + 2] - q[3 * SACRUM + 2]
+    e += 0.5 * opt[OPT_POSTURE_K] * dp * dp
+    a = ABDOMEN
+    for k in range(ties.shape[0]):
+        b = int(ties[k, TI_BODY])
+        th = q[3 * b + 2]
+        rx = ties[k, TI_RX] * math.cos(th) + ties[k, TI_RZ] * math.sin(th)
+        rz = -ties[k, TI_RX] * math.sin(th) + ties[k, TI_RZ] * math.cos(th)
+        ex = q[3 * a] - q[3 * b] - rx - ties[k, TI_D0X]
+        ez = q[3 * a + 1] - q[3 * b + 1] - rz - ties[k, TI_D0Z]
+        e += 0.5 * ties[k, TI_K] * (ex * ex + ez * ez)
+    if opt[OPT_MODE] != MODE_POTTED:
+        th = q[3 * SACRUM + 2]
+        for k in range(cps.shape[0]):
+            rx = cps[k, CP_RX] * math.cos(th) + cps[k, CP_RZ] * math.sin(th)
+            rz = -cps[k, CP_RX] * math.sin(th) + cps[k, CP_RZ] * math.cos(th)
+            pen = cps[k, CP_Z0] + drv[0] - q[3 * SACRUM + 1] - rz
+            if pen > 0.0:
+                e += 0.5 * cps[k, CP_KN] * pen * pen
+                ux = q[3 * SACRUM] + rx - cps[k, CP_X0] - drv[2]
+                e += 0.5 * cps[k, CP_KT] * ux * ux
+    return e
+

@@ -1,0 +1,247 @@
+"""The FMU's behaviour, independent of pythonfmu: variables, FMI call order, stepping, state.
+
+``build/lumbar_spine_fmu.py`` (the pythonfmu entry script) forwards every FMI call here. Every call
+goes through ``guard``: an exception is logged as an FMI error and turned into a safe return value,
+so the host process never sees a Python exception.
+
+Call order (FMI 2.0 co-simulation): instantiated -> (setup_experiment) -> initialization mode ->
+step mode -> terminated. Parameters may be set before ``exit_initialization_mode``; inputs at any
+time; ``do_step`` only in step mode and only from the FMU's current time.
+"""
+from __future__ import annotations
+
+import base64
+import json
+import math
+
+import numpy as np
+
+from . import constants as C
+from .core import CoreState, Simulation
+from .interface import MUSCLE_GROUPS, lumbar_spine_variables
+from .layout import (
+    J_L5S1, J_T12L1, JOINT_NAMES, NJ, OUT_FX, OUT_FZ, OUT_MY, OUT_PELVIS_AZ, OUT_SEAT_FZ,
+    OUT_TORSO_AZ, TR_DRI_XMAX, TR_MAX_COMPRESSION, TR_PEAK_FZ,
+)
+from .model import build_model
+from .risk import driz_from_peak
+from .subjects import SUBJECT_CODES, get_subject
+
+_CODES = {v: k for k, v in SUBJECT_CODES.items()}
+ACTIVATION_CODES = {0: "none"}  # 1 relaxed, 2 tensed, 3 custom: with the musculature
+
+
+def _output_getters() -> dict:
+    g = {}
+    for name in JOINT_NAMES:
+        j = JOINT_NAMES.index(name)
+        g[f"{name}.Fz"] = (lambda c, j=j: c.sim.state.out[OUT_FZ + j])
+        g[f"{name}.Fx"] = (lambda c, j=j: c.sim.state.out[OUT_FX + j])
+        g[f"{name}.My"] = (lambda c, j=j: c.sim.state.out[OUT_MY + j])
+    g["T12L1.Fz_peak"] = lambda c: c.sim.state.track[TR_PEAK_FZ + J_T12L1]
+    g["risk.T12L1"] = lambda c: c.risk()
+    g["DRIz"] = lambda c: driz_from_peak(c.sim.state.track[TR_DRI_XMAX])
+    g["lumbar_load_peak"] = lambda c: c.sim.state.track[TR_PEAK_FZ + J_L5S1]
+    g["iap.p"] = lambda c: 0.0
+    g["seat.Fz"] = lambda c: c.sim.state.out[OUT_SEAT_FZ]
+    g["torso.az"] = lambda c: c.sim.state.out[OUT_TORSO_AZ]
+    g["pelvis.az"] = lambda c: c.sim.state.out[OUT_PELVIS_AZ]
+    g["valid"] = lambda c: c.valid()
+    return g
+
+
+_GETTERS = _output_getters()
+
+
+class FmuCallError(RuntimeError):
+    """An FMI call that cannot be honoured (wrong order, bad value); logged, never raised to the host."""
+
+
+class OccupantFmuCore:
+    """State machine and numerics of LumbarSpine.fmu. ``log(msg, level)`` reports to the host."""
+
+    def __init__(self, log):
+        self._log = log
+        self.variables = {v.name: v for v in lumbar_spine_variables()}
+        self.values = {v.name: v.start for v in self.variables.values()
+                       if v.causality in ("input", "parameter")}
+        self.mode = "instantiated"
+        self.t0 = 0.0
+        self._built_for = None
+        self._invalid_reported = False
+        self.sim = None
+        self._build()
+
+    # -- plumbing -------------------------------------------------------------------------------
+    def guard(self, what: str, fn, default=None):
+        try:
+            return fn()
+        except FmuCallError as exc:
+            self._log(f"{what}: {exc}", "error")
+        except Exception as exc:  # noqa: BLE001 - nothing may escape into the host
+            self._log(f"{what}: unexpected {type(exc).__name__}: {exc}", "error")
+        return default
+
+    def _params(self) -> tuple:
+        v = self.values
+        return (int(v["subject"]), int(v["activation"]), bool(v["muscles"]), bool(v["iap"]),
+                bool(v["accelerometer_input"]), float(v["gravity"]),
+                tuple(float(v[f"act.{g}"]) for g in MUSCLE_GROUPS))
+
+    def _check_params(self) -> None:
+        subject, activation, muscles, iap, _, gravity, acts = self._params()
+        if subject not in _CODES:
+            raise FmuCallError(f"parameter subject = {subject} is not accepted: 1 (M50), 2 (F50), 3 (F85)")
+        if activation not in ACTIVATION_CODES:
+            raise FmuCallError(
+                f"parameter activation = {activation} is not available in this version: accepted "
+                + ", ".join(f"{k} ({n})" for k, n in ACTIVATION_CODES.items())
+                + "; relaxed, tensed and custom states need the musculature")
+        if muscles or iap:
+            raise FmuCallError("parameters muscles and iap must be false in this version: the "
+                               "musculature and intra-abdominal pressure are not modelled yet")
+        if not (math.isfinite(gravity) and 0.0 <= gravity <= 30.0):
+            raise FmuCallError(f"parameter gravity = {gravity!r} m/s2 outside the accepted range 0-30 m/s2")
+        for g, a in zip(MUSCLE_GROUPS, acts):
+            if not (math.isfinite(a) and 0.0 <= a <= 1.0):
+                raise FmuCallError(f"parameter act.{g} = {a!r} outside the accepted range 0-1")
+
+    def _build(self) -> None:
+        p = self._params()
+        if p == self._built_for and self.sim is not None:
+            self.sim.reset()
+            return
+        subject, _, _, _, accel, gravity, _ = p
+        model = build_model(get_subject(subject), "seated", gravity=gravity, accelerometer_input=accel)
+        self.sim = Simulation(model)
+        self._built_for = p
+        self._invalid_reported = False
+
+    # -- variables ------------------------------------------------------------------------------
+    def get(self, name: str):
+        if name in self.values:
+            return self.values[name]
+        try:
+            return float(_GETTERS[name](self)) if name != "valid" else bool(_GETTERS[name](self))
+        except Exception as exc:  # noqa: BLE001
+            self._log(f"get {name}: {type(exc).__name__}: {exc}", "error")
+            return float("nan") if name != "valid" else False
+
+    def set(self, name: str, value) -> None:
+        var = self.variables.get(name)
+        if var is None:
+            self._log(f"set {name}: no such variable", "error")
+            return
+        if var.causality == "parameter" and self.mode not in ("instantiated", "initialization"):
+            self._log(f"set {name}: parameters are fixed after initialisation (mode {self.mode}); "
+                      "the value is ignored", "error")
+            return
+        self.values[name] = value
+
+    def risk(self) -> float:
+        f = max(self.sim.state.track[TR_PEAK_FZ + J_T12L1], 0.0) / self.sim.model.subject.risk_force
+        return 1.0 - math.exp(-((f / C.RISK_SCALE_M50) ** C.RISK_SHAPE_M50))
+
+    def valid(self) -> bool:
+        comp = self.sim.state.track[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ]
+        return bool(np.all(comp <= C.MAX_JOINT_COMPRESSION))
+
+    # -- FMI calls ------------------------------------------------------------------------------
+    def setup(self, start_time: float) -> None:
+        if self.mode != "instantiated":
+            raise FmuCallError(f"setup_experiment called in mode {self.mode}; it belongs before "
+                               "initialisation")
+        if not math.isfinite(start_time):
+            raise FmuCallError(f"start time {start_time!r} is not finite")
+        self.t0 = float(start_time)
+
+    def enter_initialization(self) -> None:
+        if self.mode != "instantiated":
+            raise FmuCallError(f"enter_initialization_mode called in mode {self.mode}")
+        self.mode = "initialization"
+
+    def exit_initialization(self) -> None:
+        if self.mode != "initialization":
+            raise FmuCallError(f"exit_initialization_mode called in mode {self.mode}; call "
+                               "enter_initialization_mode first")
+        try:
+            self._check_params()
+            self._build()
+        except FmuCallError:
+            self.mode = "error"
+            raise
+        self.mode = "step"
+        self._log(f"LumbarSpine ready: subject {self.sim.model.subject.name}, internal step "
+                  f"{self.sim.dt * 1e6:.0f} us, static T12/L1 {self.get('T12L1.Fz'):.1f} N", "info")
+
+    def do_step(self, current_time: float, step_size: float) -> bool:
+        if self.mode != "step":
+            why = ("initialisation failed (see the error above)" if self.mode == "error"
+                   else f"the FMU is in mode {self.mode}; call exit_initialization_mode first")
+            raise FmuCallError(f"do_step refused: {why}")
+        now = self.t0 + self.sim.t
+        if not (math.isfinite(current_time) and abs(current_time - now) <= 1e-9 * max(1.0, abs(now))):
+            raise FmuCallError(f"do_step from t = {current_time!r} s but the FMU is at t = {now:.9g} s; "
+                               "steps must follow each other (roll back with fmi2SetFMUstate)")
+        if not (math.isfinite(step_size) and 0.0 < step_size <= 10.0):
+            raise FmuCallError(f"communication step {step_size!r} s outside the accepted range 0-10 s")
+        az = float(self.values["seat.az"])
+        ax = float(self.values["seat.ax"])
+        lim = C.MAX_SEAT_ACCELERATION
+        for name, a in (("seat.az", az), ("seat.ax", ax)):
+            if not math.isfinite(a):
+                raise FmuCallError(f"input {name} = {a!r}: NaN or infinite; accelerations must be finite")
+        kz = self.sim.kinematic(az)
+        for name, a in (("seat.az", kz), ("seat.ax", ax)):
+            if abs(a) > lim:
+                raise FmuCallError(f"input {name} = {a:.4g} m/s2 (kinematic) is beyond the accepted "
+                                   f"{lim:.4g} m/s2 (500 g)")
+        before = self.sim.get_state()
+        status = self.sim.advance_hold(step_size, kz, ax)
+        if status:
+            self.sim.set_state(before)
+            raise FmuCallError(f"the state stopped being finite {status} internal steps into the step "
+                               f"from t = {now:.6g} s; the FMU stays at that time")
+        if not self._invalid_reported and not self.valid():
+            comp = self.sim.state.track[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ]
+            j = int(np.argmax(comp))
+            self._log(f"at t = {self.t0 + self.sim.t:.6g} s joint {JOINT_NAMES[j]} is compressed "
+                      f"{comp[j] * 1e3:.2f} mm, beyond the {C.MAX_JOINT_COMPRESSION * 1e3:.0f} mm "
+                      "valid range of its law: results from here on are extrapolated", "warning")
+            self._invalid_reported = True
+        return True
+
+    def terminate(self) -> None:
+        self.mode = "terminated"
+
+    # -- state ----------------------------------------------------------------------------------
+    def get_state(self) -> dict:
+        return {"core": self.sim.get_state(), "values": dict(self.values), "mode": self.mode,
+                "t0": self.t0, "built_for": self._built_for, "invalid_reported": self._invalid_reported}
+
+    def set_state(self, state: dict) -> None:
+        if not isinstance(state, dict) or "core" not in state:
+            raise FmuCallError("set_fmu_state: not a state of this FMU")
+        self.values = dict(state["values"])
+        if tuple(state["built_for"]) != self._built_for:
+            self._built_for = None
+            self._build()
+        self.sim.set_state(state["core"])
+        self.mode = state["mode"]
+        self.t0 = state["t0"]
+        self._invalid_reported = state["invalid_reported"]
+
+    @staticmethod
+    def state_to_bytes(state: dict) -> bytes:
+        d = {k: v for k, v in state.items() if k != "core"}
+        d["built_for"] = list(d["built_for"][:6]) + [list(d["built_for"][6])]
+        d["core"] = base64.b64encode(state["core"].to_bytes()).decode("ascii")
+        return json.dumps(d).encode("utf-8")
+
+    @staticmethod
+    def state_from_bytes(data: bytes) -> dict:
+        d = json.loads(bytes(data).decode("utf-8"))
+        bf = d["built_for"]
+        d["built_for"] = tuple(bf[:6]) + (tuple(bf[6]),)
+        d["core"] = CoreState.from_bytes(base64.b64decode(d["core"]))
+        return d

@@ -1,0 +1,138 @@
+"""Fixed-step integrator (Numba): velocity Verlet, one force evaluation per step.
+
+Scheme (kick-drift-kick), per step of ``dt``::
+
+    v+ = v_n + dt/2 a_n            x_{n+1} = x_n + dt v+
+    a_{n+1} = a(x_{n+1}, v_n + dt a_n)       (damping sees a second-order velocity estimate)
+    v_{n+1} = v+ + dt/2 a_{n+1}
+
+It is second order, symplectic for the conservative part, and costs one evaluation per step (the
+last evaluation is reused as the first of the next step). Explicit: stable while
+``omega_max dt < 2`` for the stiffest joint mode and ``dt c / m < 2`` for the stiffest damper,
+which the default step (``constants.DEFAULT_DT``) satisfies by a wide margin.
+
+The driver (seat pan, or the sacral displacement of the potted experiment) and the DRIz oscillator
+are integrated in the same loop from the input acceleration table. The internal step is independent
+of any communication step: callers advance any whole number of steps with an input table sampled at
+the step times.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .dynamics import evaluate
+from .layout import (
+    DRV_VX, DRV_VZ, DRV_X, DRV_Z, IDRI, IDRV, IQ, IV, J_T12L1, MODE_POTTED, NJ, NOUT, NQ, NWORK,
+    OPT_MODE, OPT_SACRUM_Z0, OUT_COMPRESSION, OUT_DRI_X, OUT_ENERGY, OUT_FX, OUT_FZ, OUT_MY,
+    SACRUM, TR_DRI_XMAX, TR_ENERGY, TR_ENERGY_AT_PEAK, TR_MAX_COMPRESSION, TR_PEAK_FX, TR_PEAK_FZ,
+    TR_PEAK_MY, TR_T_FZ,
+)
+
+
+@njit(cache=True)
+def track_update(track, out, t, energy, dri_x):
+    """Fold the outputs at time ``t`` into the running peaks ``track``."""
+    for j in range(NJ):
+        fz = out[OUT_FZ + j]
+        if fz > track[TR_PEAK_FZ + j]:
+            track[TR_PEAK_FZ + j] = fz
+            track[TR_T_FZ + j] = t
+            if j == J_T12L1:
+                track[TR_ENERGY_AT_PEAK] = energy
+        fx = out[OUT_FX + j]
+        if abs(fx) > abs(track[TR_PEAK_FX + j]):
+            track[TR_PEAK_FX + j] = fx
+        my = out[OUT_MY + j]
+        if abs(my) > abs(track[TR_PEAK_MY + j]):
+            track[TR_PEAK_MY + j] = my
+        c = out[OUT_COMPRESSION + j]
+        if c > track[TR_MAX_COMPRESSION + j]:
+            track[TR_MAX_COMPRESSION + j] = c
+    if dri_x > track[TR_DRI_XMAX]:
+        track[TR_DRI_XMAX] = dri_x
+    track[TR_ENERGY] = energy
+
+
+@njit(cache=True)
+def place_driven(y, opt):
+    """Place the driven sacrum of the potted experiment at the driver's axial displacement."""
+    if opt[OPT_MODE] == MODE_POTTED:
+        y[IQ + 3 * SACRUM + 1] = opt[OPT_SACRUM_Z0] + y[DRV_Z]
+        y[IV + 3 * SACRUM + 1] = y[DRV_VZ]
+
+
+@njit(cache=True)
+def prime(y, acc, out, a_z, mass, imass, jg, jl, ties, cps, opt):
+    """Fill ``acc`` and ``out`` at the state ``y``; call once before the first ``advance``."""
+    place_driven(y, opt)
+    evaluate(y[IQ:IQ + NQ], y[IV:IV + NQ], y[IDRV:IDRV + 4], a_z, mass, imass, jg, jl, ties, cps,
+             opt, acc, out, np.empty(NWORK))
+    out[OUT_DRI_X] = y[IDRI]
+
+
+@njit(cache=True, error_model="numpy")
+def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, opt,
+            dri_w, dri_z, rec, rec_stride):
+    """Advance the state ``y`` by ``n`` steps of ``dt`` (s) from time ``t0`` (s).
+
+    ``ain[k]`` = (az, ax): the kinematic driver acceleration (m/s^2) at ``t0 + k dt``, k = 0..n.
+    ``acc`` and ``out`` hold the accelerations and outputs at the entry state (see ``prime``) and
+    are left at the exit state. Every ``rec_stride`` steps the outputs are copied into the next row
+    of ``rec`` (nothing when ``rec`` has no rows). Returns 0, or the 1-based step at which the state
+    stopped being finite.
+    """
+    two_zw = 2.0 * dri_z * dri_w
+    w2 = dri_w * dri_w
+    h = 0.5 * dt
+    nrec = rec.shape[0]
+    row = 0
+    drv = y[IDRV:IDRV + 4]
+    q = y[IQ:IQ + NQ]
+    v = y[IV:IV + NQ]
+    vp = v.copy()
+    work = np.empty(NWORK)
+    for k in range(n):
+        a0z = ain[k, 0]
+        a1z = ain[k + 1, 0]
+        fz_old = out[OUT_FZ + J_T12L1]
+        vz_old = y[DRV_VZ]
+        # kick + drift of the bodies; vp is the velocity estimate the dampers see at the new step
+        for i in range(NQ):
+            vh = v[i] + h * acc[i]
+            vp[i] = vh + h * acc[i]
+            v[i] = vh
+            q[i] += dt * vh
+        # driver (exact for piecewise-linear input acceleration up to O(dt^3) per step)
+        y[DRV_VZ] += h * a0z
+        y[DRV_VX] += h * ain[k, 1]
+        y[DRV_Z] += dt * y[DRV_VZ]
+        y[DRV_X] += dt * y[DRV_VX]
+        y[DRV_VZ] += h * a1z
+        y[DRV_VX] += h * ain[k + 1, 1]
+        # DRIz oscillator: x'' + 2 zeta w x' + w^2 x = a_z, x = compression (m)
+        xa = a0z - two_zw * y[IDRI + 1] - w2 * y[IDRI]
+        y[IDRI + 1] += h * xa
+        y[IDRI] += dt * y[IDRI + 1]
+        xa = a1z - two_zw * (y[IDRI + 1] + h * xa) - w2 * y[IDRI]
+        y[IDRI + 1] += h * xa
+        place_driven(y, opt)
+        for i in range(NQ):
+            if imass[i] == 0.0:
+                vp[i] = v[i]
+        evaluate(q, vp, drv, a1z, mass, imass, jg, jl, ties, cps, opt, acc, out, work)
+        for i in range(NQ):
+            if imass[i] != 0.0:
+                v[i] += h * acc[i]
+        t = t0 + (k + 1) * dt
+        energy = track[TR_ENERGY] + h * (fz_old * vz_old + out[OUT_FZ + J_T12L1] * y[DRV_VZ])
+        out[OUT_ENERGY] = energy
+        out[OUT_DRI_X] = y[IDRI]
+        track_update(track, out, t, energy, y[IDRI])
+        if not (abs(out[OUT_FZ + J_T12L1]) < 1e12 and abs(out[OUT_FZ]) < 1e12 and abs(q[0]) < 1e6):
+            return k + 1
+        if nrec > 0 and (k + 1) % rec_stride == 0 and row < nrec:
+            for i in range(NOUT):
+                rec[row, i] = out[i]
+            row += 1
+    return 0

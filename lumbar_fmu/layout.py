@@ -1,0 +1,77 @@
+"""Index layout of the flat arrays the kernels work on. Module-level ints are compile-time
+constants for Numba.
+
+Bodies (planar: x, z, pitch each), from the bottom up. Joint ``j`` joins body ``j`` (lower) and
+body ``j + 1`` (upper); its loads are expressed in the lower body's joint frame.
+"""
+from __future__ import annotations
+
+# Bodies
+SACRUM, L5, L4, L3, L2, L1, T12, T11, ABDOMEN = range(9)
+NB = 9
+BODY_NAMES = ("Sacrum", "L5", "L4", "L3", "L2", "L1", "T12", "T11", "Abdomen")
+VERTEBRAE = BODY_NAMES[:8]
+
+# Joints, bottom up (kernel order) and in the contract's order (top down)
+NJ = 7
+JOINT_NAMES = ("L5S1", "L4L5", "L3L4", "L2L3", "L1L2", "T12L1", "T11T12")
+CONTRACT_JOINTS = tuple(reversed(JOINT_NAMES))  # T11T12 ... L5S1
+J_L5S1, J_T12L1 = 0, 5
+
+# Joint geometry columns: lever from lower CG to joint centre, lever from upper CG to joint centre
+# (both in body frames at reference pitch 0), joint-frame axial tilt alpha (rad, anterior positive).
+JG_RLO_X, JG_RLO_Z, JG_RUP_X, JG_RUP_Z, JG_ALPHA, JG_CA, JG_SA = range(7)  # CA/SA: cos, sin alpha
+NJG = 7
+
+# Joint law columns (PHI0: rest angle of the bending law, set by the posture hold of equilibrium.py)
+(JL_KC, JL_TOE, JL_KT, JL_CAX, JL_KS, JL_CS, JL_KB, JL_KB0, JL_PHIREF, JL_CB, JL_PHI0) = range(11)
+NJL = 11
+
+# Abdominal ties: body index, lever on that body (body frame), rest vector abdomen - attachment,
+# stiffness, damping.
+TI_BODY, TI_RX, TI_RZ, TI_D0X, TI_D0Z, TI_K, TI_C = range(7)
+NTI = 7
+
+# Seat contact points on the pelvis: lever (body frame), normal k and c, shear k and c, seat-surface
+# height and fore-aft anchor at rest (world, with the seat pan at its rest position).
+CP_RX, CP_RZ, CP_KN, CP_CN, CP_KT, CP_CT, CP_Z0, CP_X0 = range(8)
+NCP = 8
+
+# Options vector
+(OPT_G, OPT_MODE, OPT_MU, OPT_TORSO_RX, OPT_TORSO_RZ, OPT_SACRUM_Z0, OPT_ACCEL_INPUT,
+ OPT_POSTURE_K, OPT_POSTURE_C) = range(9)
+NOPT = 9
+MODE_SEATED, MODE_POTTED = 0, 1
+
+# Work buffer of the force kernel: cos and sin of every body's pitch
+NWORK = 2 * NB
+
+# State vector: positions (3 NB), velocities (3 NB), driver (z, vz, x, vx), DRI oscillator (x, v)
+NQ = 3 * NB
+IQ, IV = 0, NQ
+IDRV = 2 * NQ
+DRV_Z, DRV_VZ, DRV_X, DRV_VX = IDRV, IDRV + 1, IDRV + 2, IDRV + 3
+IDRI = IDRV + 4
+NSTATE = IDRI + 2
+
+# Instantaneous outputs: joint loads (Fz, Fx, My for each joint, kernel order), then the rest
+OUT_FZ, OUT_FX, OUT_MY = 0, NJ, 2 * NJ
+OUT_SEAT_FZ = 3 * NJ
+OUT_TORSO_AZ = OUT_SEAT_FZ + 1
+OUT_PELVIS_AZ = OUT_SEAT_FZ + 2
+OUT_DRIVER_Z = OUT_SEAT_FZ + 3
+OUT_ENERGY = OUT_SEAT_FZ + 4
+OUT_DRI_X = OUT_SEAT_FZ + 5
+OUT_COMPRESSION = OUT_SEAT_FZ + 6  # NJ: joint compression (m)
+NOUT = OUT_COMPRESSION + NJ
+
+# Running quantities since t = 0 (the FMU's peaks, risk, DRIz come from these)
+TR_PEAK_FZ = 0               # NJ: max compression
+TR_T_FZ = NJ                 # NJ: time of it
+TR_PEAK_FX = 2 * NJ          # NJ: shear of largest magnitude (signed)
+TR_PEAK_MY = 3 * NJ          # NJ: moment of largest magnitude (signed)
+TR_DRI_XMAX = 4 * NJ         # max DRI compression (m)
+TR_ENERGY = TR_DRI_XMAX + 1  # work of T12/L1 compression over the driver displacement (J)
+TR_ENERGY_AT_PEAK = TR_DRI_XMAX + 2
+TR_MAX_COMPRESSION = TR_DRI_XMAX + 3  # NJ: largest compression of each joint (m)
+NTRACK = TR_MAX_COMPRESSION + NJ

@@ -1,0 +1,281 @@
+"""Assemble the flat parameter arrays the kernels take, for one subject and boundary condition.
+
+Two boundary conditions share the same equations (brief sections 2 and 9):
+
+- ``seated``: the occupant. Sacrum/pelvis (with the pelvis, buttock and thigh mass), T12-L5 bare
+  vertebrae, T11 with the upper torso rigidly tied to it, and the abdominal contents on their ties.
+  The pelvis rests on a compression-only soft-tissue contact with a seat pan whose motion is the
+  driver (seat-pan acceleration input).
+- ``potted``: the seed's osteoligamentous experiment. T12 (and T11 above it) fixed, the sacrum
+  driven axially by the driver (no AP motion, no rotation), L1-L5 free, no torso, no soft tissue.
+
+All positions are in the reference (unloaded) configuration with every pitch zero, so a body
+frame starts aligned with the world frame; body-frame levers are world offsets from the body CG.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import constants as C
+from .data import read_table
+from .layout import (
+    ABDOMEN, BODY_NAMES, CP_CN, CP_CT, CP_KN, CP_KT, CP_RX, CP_RZ, CP_X0, CP_Z0, JG_ALPHA, JG_CA,
+    JG_SA,
+    JG_RLO_X, JG_RLO_Z, JG_RUP_X, JG_RUP_Z, JL_CAX, JL_CB, JL_CS, JL_KB, JL_KB0, JL_KC, JL_KS,
+    JL_KT, JL_PHIREF, JL_TOE, JOINT_NAMES, MODE_POTTED, MODE_SEATED, NB, NCP, NJ, NJG, NJL, NOPT,
+    NQ, NTI, OPT_ACCEL_INPUT, OPT_G, OPT_MODE, OPT_MU, OPT_POSTURE_C, OPT_POSTURE_K, OPT_SACRUM_Z0,
+    OPT_TORSO_RX, OPT_TORSO_RZ,
+    SACRUM, T11, T12, TI_BODY, TI_C, TI_D0X, TI_D0Z, TI_K, TI_RX, TI_RZ,
+)
+from .subjects import Subject, get_subject
+
+BOUNDARIES = ("seated", "potted")
+
+
+@dataclass(frozen=True)
+class JointParameters:
+    """Tunable joint-law parameters (defaults from ``constants``); the sensitivity study varies them."""
+
+    k_compression_qs: float = C.K_COMPRESSION_QS_T12L1
+    compression_toe: float = C.COMPRESSION_TOE
+    com_sf: float = C.COM_SF
+    tension_ratio: float = C.TENSION_RATIO
+    shear_sf: float = C.SHEAR_SF
+    k_bend_upper: float = C.K_BEND_UPPER_NM_PER_DEG / C.DEG  # N m/rad, T11/T12 ... L4/L5
+    bend_sf: float = C.BEND_SF
+    dmpt_sf: float = C.DMPT_SF
+    dmpr_sf: float = C.DMPR_SF
+
+
+@dataclass(frozen=True)
+class Model:
+    """Flat arrays of one assembled model. Kernels take these arrays, never this object."""
+
+    subject: Subject
+    boundary: str
+    mass: np.ndarray  # (3 NB,) m, m, I per body (kg, kg, kg m^2)
+    free: np.ndarray  # (3 NB,) 1 free, 0 fixed or driven
+    imass: np.ndarray  # (3 NB,) free / mass: what the kernels divide by
+    jg: np.ndarray  # (NJ, NJG) joint geometry
+    jl: np.ndarray  # (NJ, NJL) joint laws
+    ties: np.ndarray  # (n, NTI) abdominal ties
+    cps: np.ndarray  # (n, NCP) seat contact points
+    opt: np.ndarray  # (NOPT,) options
+    q_ref: np.ndarray  # (3 NB,) reference positions
+    bone_cg: np.ndarray  # (8, 2) vertebral bone CGs at reference (m)
+
+    @property
+    def arrays(self) -> tuple:
+        """The kernel argument tuple (mass, imass, jg, jl, ties, cps, opt)."""
+        return (self.mass, self.imass, self.jg, self.jl, self.ties, self.cps, self.opt)
+
+    @property
+    def total_mass(self) -> float:
+        """Mass of the free bodies (kg)."""
+        m = self.mass[0::3]
+        f = np.maximum(self.free[0::3], self.free[1::3])
+        return float(np.sum(m * f))
+
+
+def _geometry(scale: float) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    bodies, joints = {}, {}
+    for r in read_table("spine_geometry"):
+        p = np.array([float(r["x"]), float(r["z"])]) * scale
+        (bodies if r["kind"] == "body" else joints)[r["name"]] = p
+    return bodies, joints
+
+
+def _vertebrae(subject: Subject) -> dict[str, tuple[float, float]]:
+    """Bare-bone mass (kg) and pitch inertia Iyy (kg m^2) per vertebra (vertebrae_inertia.csv)."""
+    out = {}
+    for r in read_table("vertebrae_inertia"):
+        m = float(r["mass"]) * subject.vertebral_mass
+        i = float(r["Iyy"]) * subject.vertebral_mass * subject.geometry ** 2
+        out[r["body"]] = (m, i)
+    return out
+
+
+def _composite(parts: list[tuple[float, np.ndarray, float]]) -> tuple[float, np.ndarray, float]:
+    """Mass, CG and pitch inertia about the CG of point-like parts (mass, position, own inertia)."""
+    m = sum(p[0] for p in parts)
+    cg = sum(p[0] * p[1] for p in parts) / m
+    inertia = sum(p[2] + p[0] * float(np.sum((p[1] - cg) ** 2)) for p in parts)
+    return m, cg, inertia
+
+
+def _axial_and_shear(subject: Subject) -> tuple[dict[str, float], dict[str, float]]:
+    """Relative compressive stiffness E*A/L and endplate area (cm^2) per joint, M50 tables."""
+    ea_l, area = {}, {}
+    names = {"T12/L1": "T12L1", "L1/L2": "L1L2", "L2/L3": "L2L3", "L3/L4": "L3L4", "L4/L5": "L4L5"}
+    for r in read_table("subject_scaling"):
+        if r["dimension"] in names:
+            j = names[r["dimension"]]
+            if r["group"] == "compression_stiffness":
+                ea_l[j] = float(r["M50"])
+            elif r["group"] == "endplate_area":
+                area[j] = float(r["M50"])
+    ea_l["L5S1"] = C.L5S1_AXIAL_FACTOR * ea_l["L4L5"]
+    ea_l["T11T12"] = C.T11T12_AREA_FACTOR * ea_l["T12L1"]
+    area["L5S1"] = area["L4L5"]
+    area["T11T12"] = C.T11T12_AREA_FACTOR * area["T12L1"]
+    rel = {j: ea_l[j] / ea_l["T12L1"] * subject.compression[j] for j in JOINT_NAMES}
+    shear_area = {j: area[j] * subject.endplate[j] for j in JOINT_NAMES}
+    return rel, shear_area
+
+
+def joint_laws(subject: Subject, params: JointParameters = JointParameters()) -> np.ndarray:
+    """(NJ, NJL) joint-law array for ``subject``."""
+    rel, area = _axial_and_shear(subject)
+    jl = np.zeros((NJ, NJL))
+    scale = params.bend_sf * subject.bending
+    for j, name in enumerate(JOINT_NAMES):
+        kc = params.com_sf * params.k_compression_qs * rel[name]
+        jl[j, JL_KC] = kc
+        jl[j, JL_TOE] = params.compression_toe
+        jl[j, JL_KT] = params.tension_ratio * kc
+        jl[j, JL_CAX] = C.C_AXIAL * params.dmpt_sf
+        jl[j, JL_KS] = C.K_SHEAR_PER_AREA * area[name] * params.shear_sf
+        jl[j, JL_CS] = C.C_SHEAR * params.dmpt_sf
+        jl[j, JL_CB] = C.C_BEND * params.dmpr_sf
+        if name == "L5S1":
+            kb = C.K_BEND_NM_PER_DEG / C.DEG * scale
+            jl[j, JL_KB] = kb
+            jl[j, JL_KB0] = C.L5S1_NEUTRAL_ZONE_FRACTION * kb
+            jl[j, JL_PHIREF] = C.L5S1_PHI_REF
+        else:
+            kb = params.k_bend_upper * scale
+            jl[j, JL_KB] = kb
+            jl[j, JL_KB0] = kb
+            jl[j, JL_PHIREF] = 0.0
+    return jl
+
+
+def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated", *,
+                gravity: float = C.GRAVITY, accelerometer_input: bool = False,
+                joints: JointParameters = JointParameters()) -> Model:
+    """Assemble the model arrays for ``subject`` under ``boundary`` (``seated`` or ``potted``)."""
+    subject = get_subject(subject)
+    if boundary not in BOUNDARIES:
+        raise ValueError(f"unknown boundary {boundary!r}: accepted {', '.join(BOUNDARIES)}")
+    if not (math.isfinite(gravity) and 0.0 <= gravity <= 30.0):
+        raise ValueError(f"gravity {gravity!r} m/s2 outside the accepted range 0-30 m/s2")
+    seated = boundary == "seated"
+    s = subject.geometry
+    bone, joint_pos = _geometry(s)
+    vert = _vertebrae(subject)
+
+    mass = np.ones(3 * NB)
+    free = np.zeros(3 * NB)
+    q_ref = np.zeros(NQ)
+    bone_cg = np.array([bone[n] for n in BODY_NAMES[:8]])
+
+    bodies: dict[int, tuple[float, np.ndarray, float]] = {}
+    for b, name in enumerate(BODY_NAMES[:8]):
+        bodies[b] = (vert[name][0], bone[name], vert[name][1])
+    torso_pos = np.array([C.TORSO_X, C.TORSO_Z]) * s
+    if seated:
+        mr = subject.mass
+        pelvis = (C.PELVIS_MASS * mr, np.array([C.PELVIS_X, C.PELVIS_Z]) * s,
+                  C.PELVIS_PITCH_INERTIA * mr * s * s)
+        bodies[SACRUM] = _composite([bodies[SACRUM], pelvis])
+        torso = (C.TORSO_MASS * mr, torso_pos, C.TORSO_PITCH_INERTIA * mr * s * s)
+        bodies[T11] = _composite([bodies[T11], torso])
+        for name in C.MUSCLE_MASS_LEVELS:
+            b = BODY_NAMES.index(name)
+            muscle = (C.MUSCLE_MASS_PER_LEVEL * mr, bone[name] + np.array([C.MUSCLE_MASS_X * s, 0.0]),
+                      C.MUSCLE_MASS_PITCH_INERTIA * mr * s * s)
+            bodies[b] = _composite([bodies[b], muscle])
+        bodies[ABDOMEN] = (C.ABDOMEN_MASS * mr, np.array([C.ABDOMEN_X, C.ABDOMEN_Z]) * s, 1.0)
+    for b, (m, cg, inertia) in bodies.items():
+        mass[3 * b:3 * b + 3] = (m, m, inertia)
+        q_ref[3 * b:3 * b + 2] = cg
+    if seated:
+        free[:3 * 8] = 1.0
+        free[3 * ABDOMEN:3 * ABDOMEN + 2] = 1.0
+    else:
+        for b in range(1, T12):  # L5 ... L1
+            free[3 * b:3 * b + 3] = 1.0
+
+    # joints: centre between the two bodies, axial direction along the line of the two bone CGs
+    jg = np.zeros((NJ, NJG))
+    for j, name in enumerate(JOINT_NAMES):
+        lo, up = j, j + 1
+        c = joint_pos[name]
+        jg[j, JG_RLO_X:JG_RLO_Z + 1] = c - q_ref[3 * lo:3 * lo + 2]
+        jg[j, JG_RUP_X:JG_RUP_Z + 1] = c - q_ref[3 * up:3 * up + 2]
+        axis = bone_cg[up] - bone_cg[lo]
+        jg[j, JG_ALPHA] = math.atan2(axis[0], axis[1])
+        jg[j, JG_CA] = math.cos(jg[j, JG_ALPHA])
+        jg[j, JG_SA] = math.sin(jg[j, JG_ALPHA])
+    jl = joint_laws(subject, joints)
+
+    ties = np.zeros((0, NTI))
+    cps = np.zeros((0, NCP))
+    if seated:
+        ties = _abdominal_ties(mass, q_ref, s)
+        cps = _contact(mass, free, q_ref, s)
+
+    opt = np.zeros(NOPT)
+    opt[OPT_G] = gravity
+    opt[OPT_MODE] = MODE_SEATED if seated else MODE_POTTED
+    opt[OPT_MU] = C.CONTACT_FRICTION
+    opt[OPT_TORSO_RX:OPT_TORSO_RZ + 1] = torso_pos - q_ref[3 * T11:3 * T11 + 2]
+    opt[OPT_SACRUM_Z0] = q_ref[3 * SACRUM + 1]
+    opt[OPT_ACCEL_INPUT] = 1.0 if accelerometer_input else 0.0
+    if seated:
+        opt[OPT_POSTURE_K] = C.POSTURE_STIFFNESS
+        opt[OPT_POSTURE_C] = C.POSTURE_DAMPING
+    return Model(subject, boundary, mass, free, free / mass, jg, jl, ties, cps, opt, q_ref, bone_cg)
+
+
+def _abdominal_ties(mass: np.ndarray, q_ref: np.ndarray, s: float) -> np.ndarray:
+    """Spring-dampers from the abdominal mass to T12-L5 (at their CGs) and to the pelvic floor."""
+    m = mass[3 * ABDOMEN]
+    k_total = m * (2.0 * math.pi * C.ABDOMEN_FREQUENCY_HZ) ** 2
+    c_total = 2.0 * C.ABDOMEN_DAMPING_RATIO * math.sqrt(k_total * m)
+    share_floor = C.ABDOMEN_PELVIC_FLOOR_SHARE
+    levels = [BODY_NAMES.index(n) for n in C.ABDOMEN_TIE_LEVELS]
+    pa = q_ref[3 * ABDOMEN:3 * ABDOMEN + 2]
+    rows = []
+    for b in levels:
+        share = (1.0 - share_floor) / len(levels)
+        r = np.zeros(2)
+        d0 = pa - q_ref[3 * b:3 * b + 2] - r
+        rows.append((b, r[0], r[1], d0[0], d0[1], share * k_total, share * c_total))
+    # pelvic floor: directly below the abdominal centroid, at the sacrum CG height
+    floor = np.array([pa[0], 0.0])
+    r = floor - q_ref[3 * SACRUM:3 * SACRUM + 2]
+    d0 = pa - floor
+    rows.append((SACRUM, r[0], r[1], d0[0], d0[1], share_floor * k_total, share_floor * c_total))
+    t = np.array(rows, dtype=float)
+    out = np.zeros((len(rows), NTI))
+    out[:, [TI_BODY, TI_RX, TI_RZ, TI_D0X, TI_D0Z, TI_K, TI_C]] = t
+    return out
+
+
+def _contact(mass: np.ndarray, free: np.ndarray, q_ref: np.ndarray, s: float) -> np.ndarray:
+    """Seat contact points, stiffness shared in proportion to the static load on each point."""
+    pts = np.array(C.CONTACT_POINTS) * s
+    m = mass[0::3]
+    x = q_ref[0::3]
+    w = m * np.maximum(free[0::3], free[1::3])
+    x_cg = float(np.sum(w * x) / np.sum(w))
+    xa, xb = pts[0, 0], pts[1, 0]
+    share_b = (x_cg - xa) / (xb - xa)
+    if not 0.0 < share_b < 1.0:
+        raise ValueError(f"occupant CG x = {x_cg:.3f} m lies outside the seat contact points "
+                         f"({xa:.3f}-{xb:.3f} m): the seated occupant would tip over")
+    shares = (1.0 - share_b, share_b)
+    cps = np.zeros((2, NCP))
+    for k in range(2):
+        cps[k, CP_RX:CP_RZ + 1] = pts[k] - q_ref[3 * SACRUM:3 * SACRUM + 2]
+        cps[k, CP_KN] = C.CONTACT_STIFFNESS * shares[k]
+        cps[k, CP_CN] = C.CONTACT_DAMPING * shares[k]
+        cps[k, CP_KT] = C.CONTACT_SHEAR_STIFFNESS * shares[k]
+        cps[k, CP_CT] = C.CONTACT_SHEAR_DAMPING * shares[k]
+        cps[k, CP_Z0] = pts[k, 1]
+        cps[k, CP_X0] = pts[k, 0]
+    return cps

@@ -1,0 +1,76 @@
+"""Plots: joint-force histories beside the T12/L1 risk curve with the run's point on it."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from . import constants as C
+from .layout import CONTRACT_JOINTS, JOINT_NAMES, OUT_FZ
+from .risk import t12l1_risk
+
+
+def _figure():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_loads_and_risk(time, fz, subject: str, peak: float, title: str, path, extra_lines=None,
+                        input_trace=None) -> Path:
+    """Axial force histories per joint (left) and the subject's T12/L1 Weibull curve (right)."""
+    plt = _figure()
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.8), gridspec_kw={"width_ratios": [1.6, 1]})
+    cmap = plt.get_cmap("viridis")
+    for k, name in enumerate(CONTRACT_JOINTS):
+        j = JOINT_NAMES.index(name)
+        ax1.plot(np.asarray(time) * 1e3, fz[:, j], color=cmap(k / 6), lw=1.4, label=name)
+    ax1.set_xlabel("time (ms)")
+    ax1.set_ylabel("axial compression Fz (N)")
+    ax1.grid(alpha=0.3)
+    ax1.legend(ncol=2, fontsize=8, loc="upper right")
+    if input_trace is not None:
+        axr = ax1.twinx()
+        axr.plot(np.asarray(time) * 1e3, np.asarray(input_trace) / C.GRAVITY, color="0.6", lw=1,
+                 ls="--", label="seat az")
+        axr.set_ylabel("seat-pan acceleration (g)", color="0.4")
+    for y, lab in extra_lines or []:
+        ax1.axhline(y, color="crimson", ls=":", lw=1)
+        ax1.text(ax1.get_xlim()[0], y, f" {lab}", color="crimson", va="bottom", fontsize=8)
+    ax1.set_title(title, fontsize=10)
+    f = np.linspace(0, 12000, 400)
+    ax2.plot(f, t12l1_risk(f, subject), color="k", lw=1.6, label=f"T12/L1 Weibull, {subject}")
+    p = float(t12l1_risk(peak, subject))
+    ax2.plot([peak], [p], "o", color="crimson", ms=8, label=f"this run: {peak:.0f} N, {p:.1%}")
+    ax2.axhline(0.5, color="0.7", lw=0.8)
+    ax2.set_xlabel("peak T12/L1 compression (N)")
+    ax2.set_ylabel("fracture probability")
+    ax2.set_ylim(0, 1)
+    ax2.grid(alpha=0.3)
+    ax2.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def plot_run(result, path) -> Path:
+    """Plot a seated ``RunResult``."""
+    fz = result.rec[:, OUT_FZ:OUT_FZ + 7]
+    title = (f"{result.subject}, {result.pulse.name}: T12/L1 peak {result.t12l1_peak:.0f} N, "
+             f"DRIz {result.driz:.1f}")
+    lines = [(C.FAA_LUMBAR_LIMIT, "14 CFR 25.562 lumbar limit 6672 N")]
+    return plot_loads_and_risk(result.time, fz, result.subject, result.t12l1_peak, title, path,
+                               lines if result.lumbar_load_peak > 0.5 * C.FAA_LUMBAR_LIMIT else None,
+                               input_trace=result.az)
+
+
+def plot_experiment(result, path) -> Path:
+    """Plot a potted-spine ``ExperimentResult``."""
+    title = (f"potted spine, D = {result.peak_displacement * 1e3:.2f} mm: T12/L1 peak "
+             f"{result.t12l1_peak:.0f} N, E = {result.energy_at_peak:.1f} J")
+    return plot_loads_and_risk(result.time, result.fz, result.subject, result.t12l1_peak, title, path)

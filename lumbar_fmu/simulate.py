@@ -1,0 +1,190 @@
+"""Python API: run the seated occupant on a seat-pan pulse.
+
+>>> from lumbar_fmu import run
+>>> r = run("faa-25.562-b1", subject="M50")
+>>> r.peak["T12L1"]["Fz"], r.risk_t12l1, r.driz
+
+The run integrates the same Numba core (``core.Simulation``) that the command line and the FMU use.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import constants as C
+from .core import Simulation
+from .layout import (
+    CONTRACT_JOINTS, J_L5S1, J_T12L1, JOINT_NAMES, NJ, NOUT, OUT_FX, OUT_FZ, OUT_MY,
+    OUT_PELVIS_AZ, OUT_SEAT_FZ, OUT_TORSO_AZ, TR_DRI_XMAX, TR_MAX_COMPRESSION, TR_PEAK_FX,
+    TR_PEAK_FZ, TR_PEAK_MY, TR_T_FZ,
+)
+from .model import build_model
+from .pulses import Pulse, PulseError, parse_pulse
+from .risk import driz_from_peak, faa_lumbar, named_curves, t12l1_risk, weibull
+from .subjects import get_subject
+
+ACTIVATIONS = ("none",)
+#: Time a run lasts beyond the pulse, so that late peaks are caught (fmu-interface.md).
+TAIL = 0.150
+#: Most rows a run records (longer runs record every k-th step; peaks are tracked every step).
+MAX_ROWS = 40000
+
+
+class InputError(ValueError):
+    """Seat input that cannot be used: NaN/Inf, or beyond the accepted magnitude."""
+
+
+def check_input(az: np.ndarray, ax: np.ndarray, where: str = "seat input") -> None:
+    """Reject non-finite or absurd seat accelerations with a message naming the accepted range."""
+    for name, a in (("az", az), ("ax", ax)):
+        a = np.asarray(a, dtype=float)
+        if not np.all(np.isfinite(a)):
+            i = int(np.argmax(~np.isfinite(a)))
+            raise InputError(f"{where}: {name} is NaN or infinite at sample {i}; accelerations must "
+                             "be finite")
+        peak = float(np.max(np.abs(a))) if a.size else 0.0
+        if peak > C.MAX_SEAT_ACCELERATION:
+            raise InputError(f"{where}: |{name}| reaches {peak:.4g} m/s2, beyond the accepted "
+                             f"{C.MAX_SEAT_ACCELERATION:.4g} m/s2 (500 g)")
+
+
+def check_activation(activation: str) -> str:
+    a = str(activation).strip().lower()
+    if a not in ACTIVATIONS:
+        raise ValueError(f"unknown activation {activation!r}: accepted {', '.join(ACTIVATIONS)}")
+    return a
+
+
+@dataclass
+class RunResult:
+    """Histories and peaks of one seated run. SI units: s, N, N m, m/s^2."""
+
+    subject: str
+    activation: str
+    pulse: Pulse
+    dt: float
+    time: np.ndarray
+    az: np.ndarray  # kinematic seat acceleration at the recorded times
+    ax: np.ndarray
+    rec: np.ndarray  # (n, NOUT) outputs, layout OUT_*
+    track: np.ndarray
+    static: np.ndarray  # outputs at rest
+    status: int
+    extra: dict = field(default_factory=dict)
+
+    def joint(self, name: str, load: str = "Fz") -> np.ndarray:
+        """History of ``load`` (Fz, Fx or My) at joint ``name`` (e.g. T12L1)."""
+        j = JOINT_NAMES.index(name)
+        col = {"Fz": OUT_FZ, "Fx": OUT_FX, "My": OUT_MY}[load]
+        return self.rec[:, col + j]
+
+    @property
+    def peak(self) -> dict:
+        tr = self.track
+        out = {}
+        for name in CONTRACT_JOINTS:
+            j = JOINT_NAMES.index(name)
+            out[name] = {"Fz": float(tr[TR_PEAK_FZ + j]), "t_Fz": float(tr[TR_T_FZ + j]),
+                         "Fx": float(tr[TR_PEAK_FX + j]), "My": float(tr[TR_PEAK_MY + j])}
+        return out
+
+    @property
+    def t12l1_peak(self) -> float:
+        return float(self.track[TR_PEAK_FZ + J_T12L1])
+
+    @property
+    def risk_t12l1(self) -> float:
+        return float(t12l1_risk(self.t12l1_peak, self.subject))
+
+    @property
+    def driz(self) -> float:
+        return driz_from_peak(float(self.track[TR_DRI_XMAX]))
+
+    @property
+    def lumbar_load_peak(self) -> float:
+        return float(self.track[TR_PEAK_FZ + J_L5S1])
+
+    @property
+    def max_compression(self) -> np.ndarray:
+        return self.track[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ].copy()
+
+    def to_json(self) -> dict:
+        static = {n: {"Fz": float(self.static[OUT_FZ + JOINT_NAMES.index(n)]),
+                      "Fx": float(self.static[OUT_FX + JOINT_NAMES.index(n)]),
+                      "My": float(self.static[OUT_MY + JOINT_NAMES.index(n)])} for n in CONTRACT_JOINTS}
+        curves = {name: float(weibull(self.t12l1_peak, k, s)) for name, (k, s) in named_curves().items()}
+        return {
+            "subject": self.subject,
+            "activation": self.activation,
+            "pulse": self.pulse.describe(),
+            "duration_s": float(self.time[-1]),
+            "dt_s": self.dt,
+            "peak": self.peak,
+            "static": static,
+            "risk": {"T12L1": self.risk_t12l1, "T12L1_Fz_peak": self.t12l1_peak,
+                     "curves_at_peak": curves},
+            "DRIz": self.driz,
+            "DRIz_limits": {"5pct_risk": C.DRI_5PCT, "AEP-55": C.DRI_AEP55_LIMIT},
+            "lumbar_load_peak": self.lumbar_load_peak,
+            "faa_25_562_lumbar": faa_lumbar(self.lumbar_load_peak),
+            "seat_Fz_peak": float(np.max(self.rec[:, OUT_SEAT_FZ])),
+            "torso_az_peak": float(np.max(np.abs(self.rec[:, OUT_TORSO_AZ]))),
+            "pelvis_az_peak": float(np.max(np.abs(self.rec[:, OUT_PELVIS_AZ]))),
+            "max_joint_compression_mm": {n: float(self.max_compression[JOINT_NAMES.index(n)] * 1e3)
+                                         for n in CONTRACT_JOINTS},
+            "warnings": self.warnings(),
+            **self.extra,
+        }
+
+    def warnings(self) -> list[str]:
+        w = []
+        for n in CONTRACT_JOINTS:
+            c = self.max_compression[JOINT_NAMES.index(n)]
+            if c > C.MAX_JOINT_COMPRESSION:
+                w.append(f"{n} compressed {c * 1e3:.1f} mm, beyond the joint law's valid range "
+                         f"({C.MAX_JOINT_COMPRESSION * 1e3:.0f} mm): results past that are extrapolated")
+        if self.status:
+            w.append(f"the integration stopped being finite at step {self.status}")
+        return w
+
+    def plot(self, path) -> None:
+        from .plotting import plot_run
+
+        plot_run(self, path)
+
+
+def run(pulse: "str | Pulse" = "faa-25.562-b1", subject="M50", activation: str = "none", *,
+        duration: float | None = None, dt: float | None = None, units: str = "si",
+        accelerometer_input: bool = False, gravity: float = C.GRAVITY) -> RunResult:
+    """Run the seated occupant with ``pulse`` as the seat-pan acceleration.
+
+    ``duration`` (s) defaults to the pulse plus 150 ms. ``dt`` is the internal step (default: the
+    model's, ``constants.DEFAULT_DT``). With ``accelerometer_input`` the pulse includes gravity
+    (+1 g at rest) and is converted to kinematic acceleration.
+    """
+    p = parse_pulse(pulse, units)
+    subj = get_subject(subject)
+    act = check_activation(activation)
+    if duration is None:
+        duration = p.duration + TAIL
+    if not (np.isfinite(duration) and 0.0 < duration <= 60.0):
+        raise ValueError(f"duration {duration!r} s outside the accepted range 0 < duration <= 60 s")
+    sim = Simulation(build_model(subj, "seated", gravity=gravity,
+                                 accelerometer_input=accelerometer_input), dt)
+    n = max(1, int(np.ceil(duration / sim.dt - 1e-9)))
+    t = np.arange(n + 1) * sim.dt
+    ain = np.zeros((n + 1, 2))
+    ain[:, 0] = sim.kinematic(p.az(t))
+    ain[:, 1] = p.ax(t)
+    check_input(ain[:, 0], ain[:, 1], f"pulse {p.name}")
+    stride = max(1, int(np.ceil(n / MAX_ROWS)))
+    rec = np.zeros((n // stride, NOUT))
+    status = sim.advance(ain, rec=rec, rec_stride=stride)
+    rows = np.vstack([sim.static_out, rec])
+    idx = np.concatenate([[0], np.arange(1, rec.shape[0] + 1) * stride])
+    return RunResult(subj.name, act, p, sim.dt, t[idx], ain[idx, 0], ain[idx, 1], rows, sim.track.copy(),
+                     sim.static_out.copy(), status)
+
+
+__all__ = ["run", "RunResult", "InputError", "PulseError", "check_input"]

@@ -1,0 +1,72 @@
+"""The command line as a user runs it (subprocesses of the installed console script's module)."""
+import json
+import subprocess
+import sys
+
+import pytest
+
+CONTRACT_JOINTS = ["T11T12", "T12L1", "L1L2", "L2L3", "L3L4", "L4L5", "L5S1"]
+
+
+def cli(*args, env=None, check=True):
+    p = subprocess.run([sys.executable, "-m", "lumbar_fmu.cli", *args], capture_output=True, text=True,
+                       env=env, timeout=300)
+    if check and p.returncode != 0:
+        raise AssertionError(f"exit {p.returncode}: {p.stderr}")
+    return p
+
+
+def test_run_json_contract(cli_env, tmp_path):
+    png = tmp_path / "r.png"
+    p = cli("run", "--pulse", "halfsine:10g:100ms", "--subject", "F85", "--json", "--plot", str(png),
+            env=cli_env)
+    j = json.loads(p.stdout)
+    assert set(j["peak"]) == set(CONTRACT_JOINTS)
+    for v in j["peak"].values():
+        assert {"Fz", "Fx", "My", "t_Fz"} <= set(v)
+    assert 0.0 < j["risk"]["T12L1"] < 1.0
+    for key in ("DRIz", "lumbar_load_peak", "subject", "activation"):
+        assert key in j
+    assert j["subject"] == "F85" and j["activation"] == "none"
+    assert j["duration_s"] == pytest.approx(0.25, abs=1e-3)  # pulse + 150 ms
+    assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_run_text_output(cli_env):
+    p = cli("run", "--pulse", "faa-25.562-b1", env=cli_env)
+    assert "T12/L1 fracture risk" in p.stdout and "DRIz" in p.stdout and "L5S1" in p.stdout
+
+
+def test_experiment_json(cli_env):
+    j = json.loads(cli("experiment", "sacral-displacement", "--case", "failure", "--json",
+                       env=cli_env).stdout)
+    assert j["peak"]["T12L1"]["Fz"] == pytest.approx(4809, rel=0.1)
+    assert j["energy_at_peak_J"] == pytest.approx(34.5, rel=0.15)
+    assert "risk" in j and "T12L1" in j["risk"]
+    j3 = json.loads(cli("experiment", "sacral-displacement", "--peak-mm", "3", "--json",
+                        env=cli_env).stdout)
+    assert j3["peak_displacement_mm"] == pytest.approx(3.0)
+
+
+def test_pulses_listing(cli_env):
+    j = json.loads(cli("pulses", "--json", env=cli_env).stdout)
+    names = {p["name"] for p in j["pulses"]}
+    assert {"faa-25.562-b1", "faa-25.562-b1-spine", "faa-27.562-b1", "ejection-catapult"} <= names
+
+
+@pytest.mark.parametrize("args,match", [
+    (["run", "--pulse", "halfsine:10g:-3ms"], "must be positive"),
+    (["run", "--pulse", "nonsense"], "unknown pulse"),
+    (["run", "--pulse", "/no/such.csv"], "does not exist"),
+    (["run", "--pulse", "halfsine:5g:50ms", "--duration", "-2"], "duration"),
+    (["experiment", "sacral-displacement", "--peak-mm", "-1"], "accepted range"),
+])
+def test_errors_are_clear(cli_env, args, match):
+    p = cli(*args, env=cli_env, check=False)
+    assert p.returncode == 2
+    assert match in p.stderr and "Traceback" not in p.stderr
+
+
+def test_unknown_subject_rejected(cli_env):
+    p = cli("run", "--subject", "M95", env=cli_env, check=False)
+    assert p.returncode == 2 and "M50" in p.stderr

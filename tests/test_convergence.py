@@ -1,0 +1,38 @@
+"""Convergence as the step shrinks, and the default step against the integrator's stability limit."""
+import pytest
+
+from lumbar_fmu import constants as C
+from lumbar_fmu.experiments import sacral_displacement
+from lumbar_fmu.model import build_model
+from lumbar_fmu.simulate import run
+from lumbar_fmu.timestep import SAFETY, critical_step
+
+
+def _rel(a, b):
+    return abs(a - b) / abs(b)
+
+
+@pytest.mark.parametrize("case", ["subfailure", "failure"])
+def test_potted_halving_step(case):
+    dt = C.DEFAULT_DT["potted"]
+    a = sacral_displacement(case, dt=dt)
+    b = sacral_displacement(case, dt=dt / 2)
+    for j in range(6):
+        assert _rel(a.peak_fz[j], b.peak_fz[j]) < 0.01
+
+
+@pytest.mark.parametrize("pulse", ["faa-25.562-b1", "ubb-halfsine-15g-10ms", "faa-27.562-b1"])
+def test_seated_halving_step(pulse):
+    dt = C.DEFAULT_DT["seated"]
+    a = run(pulse, dt=dt)
+    b = run(pulse, dt=dt / 2)
+    for j, v in a.peak.items():
+        assert _rel(v["Fz"], b.peak[j]["Fz"]) < 0.01, j
+    assert _rel(a.driz, b.driz) < 0.01
+
+
+@pytest.mark.parametrize("subject", ["M50", "F50", "F85"])
+@pytest.mark.parametrize("boundary", ["seated", "potted"])
+def test_default_step_within_stability_limit(subject, boundary):
+    crit = critical_step(build_model(subject, boundary))
+    assert C.DEFAULT_DT[boundary] <= SAFETY * crit * 1.0001
