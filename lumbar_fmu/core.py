@@ -6,13 +6,14 @@ integrates anything itself. The state is plain arrays, so it can be saved, resto
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from . import constants as C
 from .equilibrium import static_equilibrium
-from .integrator import advance, prime, track_update
+from .integrator import advance, copy_state, max_compression, prime, track_update
 from .layout import (
     IQ, IV, NOUT, NQ, NSTATE, NTRACK, OPT_ACCEL_INPUT, OPT_G, TR_PEAK_FX, TR_PEAK_FZ, TR_PEAK_MY,
     TR_MAX_COMPRESSION, NJ,
@@ -68,7 +69,8 @@ class Simulation:
         self.dt = float(dt)
         self.accelerometer_input = bool(model.opt[OPT_ACCEL_INPUT])
         self.gravity = float(model.opt[OPT_G])
-        self._hold = np.zeros((2, 2))
+        self._hold = np.zeros((1, 2))
+        self._no_rec = np.zeros((0, NOUT))
         self.reset()
 
     # -- state -------------------------------------------------------------------------------
@@ -84,14 +86,19 @@ class Simulation:
         track[TR_PEAK_FZ:TR_PEAK_FZ + NJ] = -np.inf
         track[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ] = -np.inf
         track_update(track, out, 0.0, 0.0, 0.0)
-        self.state = CoreState(0.0, y, track, acc, out)
+        fresh = CoreState(0.0, y, track, acc, out)
+        if getattr(self, "state", None) is None:
+            self.state = fresh
+        else:  # keep the same array objects: hosts may hold views of them
+            self.restore_from(fresh)
         self.static_out = out.copy()
 
     def get_state(self) -> CoreState:
         return self.state.copy()
 
     def set_state(self, state: CoreState) -> None:
-        self.state = state.copy()
+        """Restore a snapshot (copied into the current arrays)."""
+        self.restore_from(state)
 
     @property
     def t(self) -> float:
@@ -113,16 +120,17 @@ class Simulation:
         return az - self.gravity if self.accelerometer_input else az
 
     def advance(self, ain: np.ndarray, dt: float | None = None, rec: np.ndarray | None = None,
-                rec_stride: int = 1) -> int:
-        """Advance ``len(ain) - 1`` steps; ``ain[k]`` = (az, ax) kinematic, at the step times.
+                rec_stride: int = 1, n_steps: int | None = None) -> int:
+        """Advance ``len(ain) - 1`` steps; ``ain[k]`` = (az, ax) kinematic, at the step times
+        (or ``n_steps`` steps holding a one-row ``ain``).
 
         Returns 0, or the 1-based step where the state stopped being finite.
         """
         dt = self.dt if dt is None else dt
-        n = ain.shape[0] - 1
+        n = ain.shape[0] - 1 if n_steps is None else n_steps
         s = self.state
         if rec is None:
-            rec = np.zeros((0, NOUT))
+            rec = self._no_rec
         status = advance(s.y, s.track, s.acc, s.out, s.t, dt, n, ain, *self.model.arrays,
                          C.DRI_OMEGA, C.DRI_ZETA, rec, rec_stride)
         s.t = s.t + n * dt
@@ -133,15 +141,28 @@ class Simulation:
 
         The step is split into the fewest equal internal steps no longer than ``dt``.
         """
-        n = max(1, int(np.ceil(h / self.dt - 1e-9)))
-        if self._hold.shape[0] != n + 1:
-            self._hold = np.zeros((n + 1, 2))
-        self._hold[:, 0] = az
-        self._hold[:, 1] = ax
+        n = max(1, math.ceil(h / self.dt - 1e-9))
+        self._hold[0, 0] = az
+        self._hold[0, 1] = ax
         t_end = self.state.t + h
-        status = self.advance(self._hold, h / n)
+        status = self.advance(self._hold, h / n, n_steps=n)
         self.state.t = t_end
         return status
+
+    def backup_into(self, other: CoreState) -> None:
+        """Copy the current state into ``other`` (preallocated; no allocation)."""
+        s = self.state
+        copy_state(other.y, other.track, other.acc, other.out, s.y, s.track, s.acc, s.out)
+        other.t = s.t
+
+    def restore_from(self, other: CoreState) -> None:
+        s = self.state
+        copy_state(s.y, s.track, s.acc, s.out, other.y, other.track, other.acc, other.out)
+        s.t = other.t
+
+    def max_compression(self) -> float:
+        """Largest compression any joint has reached since t = 0 (m)."""
+        return float(max_compression(self.state.track))
 
     def peaks(self) -> dict[str, np.ndarray]:
         """Running peaks: Fz (max compression), Fx and My (largest magnitude, signed), per joint."""

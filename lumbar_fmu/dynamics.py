@@ -18,7 +18,7 @@ import math
 from numba import njit
 
 from .layout import (
-    ABDOMEN, CP_CN, CP_CT, CP_KN, CP_KT, CP_RX, CP_RZ, CP_X0, CP_Z0, JG_ALPHA, JG_CA, JG_SA, JG_RLO_X,
+    ABDOMEN, CP_CN, CP_CT, CP_KN, CP_KT, CP_RX, CP_RZ, CP_X0, CP_Z0, JG_CA, JG_SA, JG_RLO_X,
     JG_RLO_Z, JG_RUP_X, JG_RUP_Z, JL_CAX, JL_CB, JL_CS, JL_KB, JL_KB0, JL_KC, JL_KS, JL_KT,
     JL_PHI0, JL_PHIREF, JL_TOE, MODE_POTTED, NB, NJ, OPT_G, OPT_MODE, OPT_MU, OPT_POSTURE_C, OPT_POSTURE_K, OPT_TORSO_RX, OPT_TORSO_RZ,
     OUT_COMPRESSION, OUT_DRIVER_Z, OUT_FX, OUT_FZ, OUT_MY,
@@ -74,6 +74,27 @@ def bending_energy(phi, kb, kb0, phiref):
     return 0.5 * kb0 * phi * phi + (kb - kb0) * phi ** 4 / (12.0 * phiref * phiref)
 
 
+@njit(cache=True, inline="always")
+def rotate(x, z, c, s):
+    """World vector of the body-frame vector (x, z) on a body with pitch cos c, sin s."""
+    return x * c + z * s, -x * s + z * c
+
+
+@njit(cache=True, inline="always")
+def joint_gap(q, jg, j, cl, sl, cu, su):
+    """World levers of joint ``j`` on its lower and upper bodies, the gap between the two joint
+    points, and the joint frame (cos, sin of lower pitch + alpha)."""
+    lo = j
+    up = j + 1
+    rlx, rlz = rotate(jg[j, JG_RLO_X], jg[j, JG_RLO_Z], cl, sl)
+    rux, ruz = rotate(jg[j, JG_RUP_X], jg[j, JG_RUP_Z], cu, su)
+    dx = q[3 * up] + rux - q[3 * lo] - rlx
+    dz = q[3 * up + 1] + ruz - q[3 * lo + 1] - rlz
+    cb = cl * jg[j, JG_CA] - sl * jg[j, JG_SA]
+    sb = sl * jg[j, JG_CA] + cl * jg[j, JG_SA]
+    return rlx, rlz, rux, ruz, dx, dz, cb, sb
+
+
 FAST = {"contract", "arcp", "nsz", "reassoc"}  # no nnan/ninf: the integrator checks finiteness
 
 
@@ -124,23 +145,12 @@ def evaluate(q, v, drv, drv_acc, mass, imass, jg, jl, ties, cps, opt, acc, out, 
     for j in range(NJ):
         lo = j
         up = j + 1
-        cl = work[lo]
-        sl = work[NB + lo]
-        cu = work[up]
-        su = work[NB + up]
-        rlx = jg[j, JG_RLO_X] * cl + jg[j, JG_RLO_Z] * sl
-        rlz = -jg[j, JG_RLO_X] * sl + jg[j, JG_RLO_Z] * cl
-        rux = jg[j, JG_RUP_X] * cu + jg[j, JG_RUP_Z] * su
-        ruz = -jg[j, JG_RUP_X] * su + jg[j, JG_RUP_Z] * cu
-        dx = q[3 * up] + rux - q[3 * lo] - rlx
-        dz = q[3 * up + 1] + ruz - q[3 * lo + 1] - rlz
+        rlx, rlz, rux, ruz, dx, dz, cb, sb = joint_gap(q, jg, j, work[lo], work[NB + lo], work[up],
+                                                       work[NB + up])
         wl = v[3 * lo + 2]
         wu = v[3 * up + 2]
         ddx = v[3 * up] + wu * ruz - v[3 * lo] - wl * rlz
         ddz = v[3 * up + 1] - wu * rux - v[3 * lo + 1] + wl * rlx
-        # joint frame: lower body pitch plus the joint's axial tilt alpha
-        cb = cl * jg[j, JG_CA] - sl * jg[j, JG_SA]
-        sb = sl * jg[j, JG_CA] + cl * jg[j, JG_SA]
         ux = dx * cb - dz * sb
         uz = dx * sb + dz * cb
         uxd = ddx * cb - ddz * sb - wl * uz
@@ -175,10 +185,7 @@ def evaluate(q, v, drv, drv_acc, mass, imass, jg, jl, ties, cps, opt, acc, out, 
     a = ABDOMEN
     for k in range(ties.shape[0]):
         b = int(ties[k, TI_BODY])
-        c = work[b]
-        s = work[NB + b]
-        rx = ties[k, TI_RX] * c + ties[k, TI_RZ] * s
-        rz = -ties[k, TI_RX] * s + ties[k, TI_RZ] * c
+        rx, rz = rotate(ties[k, TI_RX], ties[k, TI_RZ], work[b], work[NB + b])
         ex = q[3 * a] - q[3 * b] - rx - ties[k, TI_D0X]
         ez = q[3 * a + 1] - q[3 * b + 1] - rz - ties[k, TI_D0Z]
         w = v[3 * b + 2]
@@ -199,8 +206,7 @@ def evaluate(q, v, drv, drv_acc, mass, imass, jg, jl, ties, cps, opt, acc, out, 
         s = work[NB + SACRUM]
         w = v[3 * SACRUM + 2]
         for k in range(cps.shape[0]):
-            rx = cps[k, CP_RX] * c + cps[k, CP_RZ] * s
-            rz = -cps[k, CP_RX] * s + cps[k, CP_RZ] * c
+            rx, rz = rotate(cps[k, CP_RX], cps[k, CP_RZ], c, s)
             pz = q[3 * SACRUM + 1] + rz
             vpz = v[3 * SACRUM + 1] - w * rx
             pen = cps[k, CP_Z0] + drv[0] - pz
@@ -230,10 +236,7 @@ def evaluate(q, v, drv, drv_acc, mass, imass, jg, jl, ties, cps, opt, acc, out, 
         acc[3 * SACRUM + 1] = drv_acc
 
     # torso point on T11 and pelvis accelerations
-    c = work[T11]
-    s = work[NB + T11]
-    rx = opt[OPT_TORSO_RX] * c + opt[OPT_TORSO_RZ] * s
-    rz = -opt[OPT_TORSO_RX] * s + opt[OPT_TORSO_RZ] * c
+    rx, rz = rotate(opt[OPT_TORSO_RX], opt[OPT_TORSO_RZ], work[T11], work[NB + T11])
     w = v[3 * T11 + 2]
     out[OUT_TORSO_AZ] = acc[3 * T11 + 1] - acc[3 * T11 + 2] * rx - w * w * rz
     out[OUT_PELVIS_AZ] = acc[3 * SACRUM + 1]
@@ -254,23 +257,12 @@ def potential_energy(q, drv, mass, imass, jg, jl, ties, cps, opt):
         if imass[3 * b] + imass[3 * b + 1] > 0.0:
             e += mass[3 * b] * g * q[3 * b + 1]
     for j in range(NJ):
-        lo = j
-        up = j + 1
-        tl = q[3 * lo + 2]
-        tu = q[3 * up + 2]
-        cl = math.cos(tl)
-        sl = math.sin(tl)
-        cu = math.cos(tu)
-        su = math.sin(tu)
-        rlx = jg[j, JG_RLO_X] * cl + jg[j, JG_RLO_Z] * sl
-        rlz = -jg[j, JG_RLO_X] * sl + jg[j, JG_RLO_Z] * cl
-        rux = jg[j, JG_RUP_X] * cu + jg[j, JG_RUP_Z] * su
-        ruz = -jg[j, JG_RUP_X] * su + jg[j, JG_RUP_Z] * cu
-        dx = q[3 * up] + rux - q[3 * lo] - rlx
-        dz = q[3 * up + 1] + ruz - q[3 * lo + 1] - rlz
-        beta = tl + jg[j, JG_ALPHA]
-        ux = dx * math.cos(beta) - dz * math.sin(beta)
-        uz = dx * math.sin(beta) + dz * math.cos(beta)
+        tl = q[3 * j + 2]
+        tu = q[3 * j + 5]
+        _, _, _, _, dx, dz, cb, sb = joint_gap(q, jg, j, math.cos(tl), math.sin(tl), math.cos(tu),
+                                               math.sin(tu))
+        ux = dx * cb - dz * sb
+        uz = dx * sb + dz * cb
         e += axial_energy(-uz, jl[j, JL_KC], jl[j, JL_TOE], jl[j, JL_KT])
         e += 0.5 * jl[j, JL_KS] * ux * ux
         e += bending_energy(tu - tl - jl[j, JL_PHI0], jl[j, JL_KB], jl[j, JL_KB0], jl[j, JL_PHIREF])
@@ -280,16 +272,14 @@ def potential_energy(q, drv, mass, imass, jg, jl, ties, cps, opt):
     for k in range(ties.shape[0]):
         b = int(ties[k, TI_BODY])
         th = q[3 * b + 2]
-        rx = ties[k, TI_RX] * math.cos(th) + ties[k, TI_RZ] * math.sin(th)
-        rz = -ties[k, TI_RX] * math.sin(th) + ties[k, TI_RZ] * math.cos(th)
+        rx, rz = rotate(ties[k, TI_RX], ties[k, TI_RZ], math.cos(th), math.sin(th))
         ex = q[3 * a] - q[3 * b] - rx - ties[k, TI_D0X]
         ez = q[3 * a + 1] - q[3 * b + 1] - rz - ties[k, TI_D0Z]
         e += 0.5 * ties[k, TI_K] * (ex * ex + ez * ez)
     if opt[OPT_MODE] != MODE_POTTED:
         th = q[3 * SACRUM + 2]
         for k in range(cps.shape[0]):
-            rx = cps[k, CP_RX] * math.cos(th) + cps[k, CP_RZ] * math.sin(th)
-            rz = -cps[k, CP_RX] * math.sin(th) + cps[k, CP_RZ] * math.cos(th)
+            rx, rz = rotate(cps[k, CP_RX], cps[k, CP_RZ], math.cos(th), math.sin(th))
             pen = cps[k, CP_Z0] + drv[0] - q[3 * SACRUM + 1] - rz
             if pen > 0.0:
                 e += 0.5 * cps[k, CP_KN] * pen * pen

@@ -32,7 +32,8 @@ def simulate_pulse(fmu: "str | Path", pulse="faa-25.562-b1", subject="M50", stop
 
     p = parse_pulse(pulse)
     stop = p.duration + 0.150 if stop_time is None else stop_time
+    output = kw.pop("output", OUTPUTS)
     return simulate_fmu(str(fmu), start_time=0.0, stop_time=stop, output_interval=output_interval,
-                        input=input_signal(p, stop, output_interval), output=OUTPUTS,
+                        input=input_signal(p, stop, output_interval), output=output,
                         start_values={"subject": get_subject(subject).code, **kw.pop("start_values", {})},
                         **kw)

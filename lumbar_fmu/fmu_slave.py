@@ -31,26 +31,26 @@ _CODES = {v: k for k, v in SUBJECT_CODES.items()}
 ACTIVATION_CODES = {0: "none"}  # 1 relaxed, 2 tensed, 3 custom: with the musculature
 
 
-def _output_getters() -> dict:
+def _output_getters(core: "OccupantFmuCore") -> dict:
+    """Closures reading each output straight from the simulation's state arrays (which stay the same
+    objects for the life of a model: state restores copy into them)."""
+    st = core.sim.state
+    out, track = st.out, st.track
     g = {}
-    for name in JOINT_NAMES:
-        j = JOINT_NAMES.index(name)
-        g[f"{name}.Fz"] = (lambda c, j=j: c.sim.state.out[OUT_FZ + j])
-        g[f"{name}.Fx"] = (lambda c, j=j: c.sim.state.out[OUT_FX + j])
-        g[f"{name}.My"] = (lambda c, j=j: c.sim.state.out[OUT_MY + j])
-    g["T12L1.Fz_peak"] = lambda c: c.sim.state.track[TR_PEAK_FZ + J_T12L1]
-    g["risk.T12L1"] = lambda c: c.risk()
-    g["DRIz"] = lambda c: driz_from_peak(c.sim.state.track[TR_DRI_XMAX])
-    g["lumbar_load_peak"] = lambda c: c.sim.state.track[TR_PEAK_FZ + J_L5S1]
-    g["iap.p"] = lambda c: 0.0
-    g["seat.Fz"] = lambda c: c.sim.state.out[OUT_SEAT_FZ]
-    g["torso.az"] = lambda c: c.sim.state.out[OUT_TORSO_AZ]
-    g["pelvis.az"] = lambda c: c.sim.state.out[OUT_PELVIS_AZ]
-    g["valid"] = lambda c: c.valid()
+    for j, name in enumerate(JOINT_NAMES):
+        g[f"{name}.Fz"] = (lambda i=OUT_FZ + j: out[i])
+        g[f"{name}.Fx"] = (lambda i=OUT_FX + j: out[i])
+        g[f"{name}.My"] = (lambda i=OUT_MY + j: out[i])
+    g["T12L1.Fz_peak"] = lambda: track[TR_PEAK_FZ + J_T12L1]
+    g["risk.T12L1"] = core.risk
+    g["DRIz"] = lambda: driz_from_peak(track[TR_DRI_XMAX])
+    g["lumbar_load_peak"] = lambda: track[TR_PEAK_FZ + J_L5S1]
+    g["iap.p"] = lambda: 0.0
+    g["seat.Fz"] = lambda: out[OUT_SEAT_FZ]
+    g["torso.az"] = lambda: out[OUT_TORSO_AZ]
+    g["pelvis.az"] = lambda: out[OUT_PELVIS_AZ]
+    g["valid"] = core.valid
     return g
-
-
-_GETTERS = _output_getters()
 
 
 class FmuCallError(RuntimeError):
@@ -114,18 +114,24 @@ class OccupantFmuCore:
         subject, _, _, _, accel, gravity, _ = p
         model = build_model(get_subject(subject), "seated", gravity=gravity, accelerometer_input=accel)
         self.sim = Simulation(model)
+        self._backup = self.sim.get_state()
+        self._bind()
         self._built_for = p
         self._invalid_reported = False
 
     # -- variables ------------------------------------------------------------------------------
     def get(self, name: str):
-        if name in self.values:
-            return self.values[name]
         try:
-            return float(_GETTERS[name](self)) if name != "valid" else bool(_GETTERS[name](self))
+            return self._getters[name]()
         except Exception as exc:  # noqa: BLE001
             self._log(f"get {name}: {type(exc).__name__}: {exc}", "error")
             return float("nan") if name != "valid" else False
+
+    def _bind(self) -> None:
+        g = _output_getters(self)
+        for name in self.values:
+            g[name] = (lambda n=name: self.values[n])
+        self._getters = g
 
     def set(self, name: str, value) -> None:
         var = self.variables.get(name)
@@ -139,12 +145,11 @@ class OccupantFmuCore:
         self.values[name] = value
 
     def risk(self) -> float:
-        f = max(self.sim.state.track[TR_PEAK_FZ + J_T12L1], 0.0) / self.sim.model.subject.risk_force
+        f = max(float(self.sim.state.track[TR_PEAK_FZ + J_T12L1]), 0.0) / self.sim.model.subject.risk_force
         return 1.0 - math.exp(-((f / C.RISK_SCALE_M50) ** C.RISK_SHAPE_M50))
 
     def valid(self) -> bool:
-        comp = self.sim.state.track[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ]
-        return bool(np.all(comp <= C.MAX_JOINT_COMPRESSION))
+        return self.sim.max_compression() <= C.MAX_JOINT_COMPRESSION
 
     # -- FMI calls ------------------------------------------------------------------------------
     def setup(self, start_time: float) -> None:
@@ -196,10 +201,10 @@ class OccupantFmuCore:
             if abs(a) > lim:
                 raise FmuCallError(f"input {name} = {a:.4g} m/s2 (kinematic) is beyond the accepted "
                                    f"{lim:.4g} m/s2 (500 g)")
-        before = self.sim.get_state()
+        self.sim.backup_into(self._backup)
         status = self.sim.advance_hold(step_size, kz, ax)
         if status:
-            self.sim.set_state(before)
+            self.sim.restore_from(self._backup)
             raise FmuCallError(f"the state stopped being finite {status} internal steps into the step "
                                f"from t = {now:.6g} s; the FMU stays at that time")
         if not self._invalid_reported and not self.valid():
@@ -222,11 +227,11 @@ class OccupantFmuCore:
     def set_state(self, state: dict) -> None:
         if not isinstance(state, dict) or "core" not in state:
             raise FmuCallError("set_fmu_state: not a state of this FMU")
-        self.values = dict(state["values"])
+        self.values.update(state["values"])
         if tuple(state["built_for"]) != self._built_for:
             self._built_for = None
             self._build()
-        self.sim.set_state(state["core"])
+        self.sim.restore_from(state["core"])
         self.mode = state["mode"]
         self.t0 = state["t0"]
         self._invalid_reported = state["invalid_reported"]

@@ -55,6 +55,25 @@ def track_update(track, out, t, energy, dri_x):
 
 
 @njit(cache=True)
+def max_compression(track):
+    """Largest compression (m) any joint has reached (for the FMU's validity check)."""
+    m = track[TR_MAX_COMPRESSION]
+    for j in range(1, NJ):
+        if track[TR_MAX_COMPRESSION + j] > m:
+            m = track[TR_MAX_COMPRESSION + j]
+    return m
+
+
+@njit(cache=True)
+def copy_state(dst_y, dst_track, dst_acc, dst_out, y, track, acc, out):
+    """Copy one integrator state into preallocated arrays."""
+    dst_y[:] = y
+    dst_track[:] = track
+    dst_acc[:] = acc
+    dst_out[:] = out
+
+
+@njit(cache=True)
 def place_driven(y, opt):
     """Place the driven sacrum of the potted experiment at the driver's axial displacement."""
     if opt[OPT_MODE] == MODE_POTTED:
@@ -76,7 +95,8 @@ def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, 
             dri_w, dri_z, rec, rec_stride):
     """Advance the state ``y`` by ``n`` steps of ``dt`` (s) from time ``t0`` (s).
 
-    ``ain[k]`` = (az, ax): the kinematic driver acceleration (m/s^2) at ``t0 + k dt``, k = 0..n.
+    ``ain[k]`` = (az, ax): the kinematic driver acceleration (m/s^2) at ``t0 + k dt``, k = 0..n; a
+    table of one row holds that input over all ``n`` steps (zero-order hold).
     ``acc`` and ``out`` hold the accelerations and outputs at the entry state (see ``prime``) and
     are left at the exit state. Every ``rec_stride`` steps the outputs are copied into the next row
     of ``rec`` (nothing when ``rec`` has no rows). Returns 0, or the 1-based step at which the state
@@ -92,9 +112,12 @@ def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, 
     v = y[IV:IV + NQ]
     vp = v.copy()
     work = np.empty(NWORK)
+    held = ain.shape[0] == 1
     for k in range(n):
-        a0z = ain[k, 0]
-        a1z = ain[k + 1, 0]
+        k0 = 0 if held else k
+        k1 = 0 if held else k + 1
+        a0z = ain[k0, 0]
+        a1z = ain[k1, 0]
         fz_old = out[OUT_FZ + J_T12L1]
         vz_old = y[DRV_VZ]
         # kick + drift of the bodies; vp is the velocity estimate the dampers see at the new step
@@ -105,11 +128,11 @@ def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, 
             q[i] += dt * vh
         # driver (exact for piecewise-linear input acceleration up to O(dt^3) per step)
         y[DRV_VZ] += h * a0z
-        y[DRV_VX] += h * ain[k, 1]
+        y[DRV_VX] += h * ain[k0, 1]
         y[DRV_Z] += dt * y[DRV_VZ]
         y[DRV_X] += dt * y[DRV_VX]
         y[DRV_VZ] += h * a1z
-        y[DRV_VX] += h * ain[k + 1, 1]
+        y[DRV_VX] += h * ain[k1, 1]
         # DRIz oscillator: x'' + 2 zeta w x' + w^2 x = a_z, x = compression (m)
         xa = a0z - two_zw * y[IDRI + 1] - w2 * y[IDRI]
         y[IDRI + 1] += h * xa

@@ -1,0 +1,73 @@
+"""Core benchmark: integrator cost, real-time factor, and speed-up over the SciPy reference.
+
+Run: python benchmarks/bench_core.py [--repeat N]
+Prints us per integrator step, the real-time factor of a 200 ms pulse on one core, and the ratio
+to scipy.integrate.solve_ivp on the same equations (tight tolerance, as the tests use it).
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from lumbar_fmu import constants as C
+from lumbar_fmu.core import Simulation
+from lumbar_fmu.experiments import sacral_acceleration
+from lumbar_fmu.model import build_model
+from lumbar_fmu.pulses import parse_pulse
+from lumbar_fmu.reference import integrate
+
+PULSE = "halfsine:10g:100ms"
+DURATION = 0.200
+
+
+def best(fn, repeat):
+    ts = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t)
+    return min(ts)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeat", type=int, default=20)
+    a = ap.parse_args()
+    p = parse_pulse(PULSE)
+    rows = []
+    for boundary in ("seated", "potted"):
+        sim = Simulation(build_model("M50", boundary))
+        n = int(round(DURATION / sim.dt))
+        t = np.arange(n + 1) * sim.dt
+        ain = np.zeros((n + 1, 2))
+        if boundary == "seated":
+            ain[:, 0] = p.az(t)
+            az = (lambda tt: float(p.az(tt)))
+        else:
+            ain[:, 0] = sacral_acceleration(t, 3e-3, dt=sim.dt)
+            az = (lambda tt: float(sacral_acceleration(np.asarray(tt), 3e-3)))
+        sim.advance(ain[:3])  # compiled / loaded from cache
+
+        def once():
+            sim.reset()
+            assert sim.advance(ain) == 0
+
+        wall = best(once, a.repeat)
+        t_ref = time.perf_counter()
+        integrate(build_model("M50", boundary), az, lambda tt: 0.0, DURATION, rtol=1e-9, atol=1e-11)
+        ref = time.perf_counter() - t_ref
+        rows.append((boundary, sim.dt, n, wall, ref))
+    print(f"pulse {PULSE}, {DURATION * 1e3:.0f} ms simulated, M50, one core, best of {a.repeat}")
+    print(f"{'model':>8} {'dt (us)':>8} {'steps':>7} {'us/step':>8} {'wall (ms)':>10} "
+          f"{'x real time':>12} {'scipy (s)':>10} {'speed-up':>9}")
+    for b, dt, n, wall, ref in rows:
+        print(f"{b:>8} {dt * 1e6:8.0f} {n:7d} {wall / n * 1e6:8.3f} {wall * 1e3:10.3f} "
+              f"{DURATION / wall:12.0f} {ref:10.2f} {ref / wall:9.0f}")
+    print(f"targets: seated >= 200x real time (200 ms in < 1 ms), >= 100x faster than scipy "
+          f"(default steps: {C.DEFAULT_DT})")
+
+
+if __name__ == "__main__":
+    main()
