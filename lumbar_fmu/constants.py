@@ -200,6 +200,89 @@ DMPT_SF = 1.0
 DMPR_SF = 1.0
 
 # --------------------------------------------------------------------------------------------------
+# Active muscles (brief section 4): Hill-type strands of data/muscle_strands.csv, groups of
+# data/muscle_groups.csv. F = F0 [a f_l f_v + f_pe + d v/vmax], F0 = PCSA sigma_max (both sides).
+# --------------------------------------------------------------------------------------------------
+#: Maximal isometric stress (Pa). Brief section 4 (sensitivity_ranges.csv IsostressSF 0.25-0.75 MPa).
+SIGMA_MAX = 0.5e6
+#: Activation time constants (s), first-order dynamics. Brief section 4 (seed Table 5).
+TAU_ACTIVATION = 0.015
+TAU_DEACTIVATION = 0.040
+#: Winters-type force-length: f_l = exp(-((L/L0 - 1)/sk)^2). sk: sensitivity_ranges.csv (Winters).
+FL_SHAPE_SK = 0.4
+#: Force-velocity (Winters; Hill hyperbola): shortening f_v = (1 + v~)/(1 - v~/fvsh), v~ = v/vmax,
+#: zero at v = -vmax; lengthening f_v = (1 + fvml v~/fvsh)/(1 + v~/fvsh), rising to fvml.
+#: fvml 1.5, fvsh 0.3: sensitivity_ranges.csv (Winters).
+FV_MAX_LENGTHENING = 1.5
+FV_SHAPE = 0.3
+#: Maximal shortening velocity in optimal lengths per second. The seed's edotmax = 0.5 "1/s" cannot
+#: be a strain rate of 0.5 L0/s: Winters-type models give 4-10 L0/s for skeletal muscle (Winters and
+#: Stark 1985, IEEE TBME 32:826; Winters 1990). Read as 0.5 m/s over the seed's ~0.1 m muscle
+#: elements it is 5 L0/s, which is what we use: vmax = EDOTMAX * EDOTMAX_LENGTH_SCALE * L0.
+EDOTMAX = 0.5
+EDOTMAX_LENGTH_SCALE = 10.0  # 1/m: 1 / (0.1 m reference element length)
+#: Optimal length: the strand length in the reference (upright, unloaded) posture, as trunk models
+#: commonly set it (Stokes and Gardner-Morse 1999; Christophy et al. 2012 at neutral).
+#: Passive force-length (Thelen 2003, J Biomech Eng 125:70): f_pe = (exp(kpe (l~-1)/e0) - 1) /
+#: (exp(kpe) - 1) for l~ > 1, kpe 4, e0 0.6.
+FPE_KPE = 4.0
+FPE_E0 = 0.6
+#: Parallel fibre damping, in F0 per vmax (Millard et al. 2013, J Biomech Eng 135:021005: 0.1).
+FIBRE_DAMPING = 0.1
+PCSA_SF = 1.0
+ISOSTRESS_SF = 1.0
+#: The strands are evaluated every MUSCLE_UPDATE_EVERY internal steps and their forces held in
+#: between (multirate): at the 50 us seated step, every 100 us, a 10 kHz update of forces whose
+#: activation changes over 15-40 ms and whose lengths change over milliseconds. It halves the cost
+#: of the musculature; the tests bound its effect against the continuous SciPy reference.
+MUSCLE_UPDATE_EVERY = 2
+
+# --------------------------------------------------------------------------------------------------
+# Passive trunk tissue (brief section 5): Ogden rubber with a five-term Prony series
+# (passive_muscle.csv, Hedenstierna and Halldin 2008), lumped into two columns in parallel with the
+# spine between the pelvis and the T11/torso body: posterior (paraspinal muscle) and anterior
+# (abdominal wall). Each column: axial stiffness k = 3 G A / L (incompressible, nu 0.49 ~ 0.5) per
+# relaxation term, with G_inf the Ogden initial shear modulus mu = mu1 alpha1 / 2 = 96.7 kPa.
+# --------------------------------------------------------------------------------------------------
+OGDEN_MU1 = 13337.0
+OGDEN_ALPHA1 = 14.5
+#: Cross-sections of the two columns (m^2). *Chosen*: lumbar paraspinal muscle (erector spinae,
+#: multifidus, quadratus lumborum) ~2 x 25 cm^2 at L3 (Marras et al. 2001); abdominal wall (rectus,
+#: obliques, transversus) ~2 x 15 cm^2 (McGill et al. 1988).
+TISSUE_AREA_POSTERIOR = 50e-4
+TISSUE_AREA_ANTERIOR = 30e-4
+#: Column end points on the pelvis and on the T11/torso body (m, model frame, reference posture).
+#: *Chosen*: posterior over the erector spinae mass 5 cm behind the vertebral bodies, from the sacral
+#: crest to T11; anterior from the pubic crest to the lower ribs along the abdominal wall.
+TISSUE_POSTERIOR = ((-0.05, 0.02), (-0.07, 0.24))
+TISSUE_ANTERIOR = ((0.09, -0.06), (0.11, 0.26))
+PASS_STIFF_SF = 1.0
+ELR_SF = 1.0  # scales the viscous (Prony) terms: energy loss ratio
+
+# --------------------------------------------------------------------------------------------------
+# Intra-abdominal pressure (brief section 5)
+# --------------------------------------------------------------------------------------------------
+#: Initial abdominal volume (m^3), fluid density (kg/m^3): brief section 5.
+IAP_VOLUME = 8.67e-3
+IAP_DENSITY = 993.36
+#: Elastic compliance of the abdomen from E and nu (brief section 5): bulk modulus K = E/(3(1-2 nu)).
+IAP_E = 78.96e3
+IAP_NU = 0.33
+#: Baseline pressure (Pa), equilibrated before any dynamic load: brief section 5 (IAPinit 933.26).
+IAP_BASELINE = 933.26
+#: Diaphragm and pelvic-floor centres (m, model frame): the pressure pushes them apart along the
+#: line between them with area A = V0 / H. *Chosen*: 6 cm anterior of the spine, the diaphragm dome
+#: at T11/T12 (z 0.22) and the pelvic floor 2 cm below the sacrum CG: H = 0.24 m, A = 0.036 m^2, within
+#: the 250-400 cm^2 cross-section of the adult abdominal cavity (Cobb et al. 2005 report 933 Pa).
+IAP_DIAPHRAGM = (0.06, 0.22)
+IAP_FLOOR = (0.06, -0.02)
+#: Abdominal-wall coupling: the volume the wall takes in per newton of abdominal muscle tension
+#: (EO, IO, RA), set so that every abdominal group fully active at optimal length raises IAP by
+#: IAP_MAX_RISE. *Chosen*: 8 kPa, the order of the IAP of maximal abdominal bracing (Cholewicki,
+#: Juluru and McGill 1999, J Biomech 32:13; Hodges et al. 2005, J Biomech 38:1873: 5-15 kPa).
+IAP_MAX_RISE = 8.0e3
+
+# --------------------------------------------------------------------------------------------------
 # Potted-spine experiment (brief section 9)
 # --------------------------------------------------------------------------------------------------
 #: Sacral displacement pulse d(t) = D sin^2(pi t / T) for 0 <= t <= T (brief section 9).

@@ -12,9 +12,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import constants as C
-from .equilibrium import static_equilibrium
+from .equilibrium import rest_states, static_equilibrium
 from .integrator import advance, copy_state, max_compression, prime, track_update
 from .layout import (
+    IXS, TR_MIN_IAP, TR_PEAK_IAP,
     IQ, IV, NOUT, NQ, NSTATE, NTRACK, OPT_ACCEL_INPUT, OPT_G, TR_PEAK_FX, TR_PEAK_FZ, TR_PEAK_MY,
     TR_MAX_COMPRESSION, NJ,
 )
@@ -79,12 +80,15 @@ class Simulation:
         y = np.zeros(NSTATE)
         y[IQ:IQ + NQ] = self.q_static
         y[IV:IV + NQ] = 0.0
+        y[IXS:] = rest_states(self.model, self.q_static)
         acc = np.zeros(NQ)
         out = np.zeros(NOUT)
-        prime(y, acc, out, 0.0, *self.model.arrays)
+        prime(y, acc, out, 0.0, *self.model.kernel_args)
         track = np.zeros(NTRACK)
         track[TR_PEAK_FZ:TR_PEAK_FZ + NJ] = -np.inf
         track[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ] = -np.inf
+        track[TR_PEAK_IAP] = -np.inf
+        track[TR_MIN_IAP] = np.inf
         track_update(track, out, 0.0, 0.0, 0.0)
         fresh = CoreState(0.0, y, track, acc, out)
         if getattr(self, "state", None) is None:
@@ -131,7 +135,7 @@ class Simulation:
         s = self.state
         if rec is None:
             rec = self._no_rec
-        status = advance(s.y, s.track, s.acc, s.out, s.t, dt, n, ain, *self.model.arrays,
+        status = advance(s.y, s.track, s.acc, s.out, s.t, dt, n, ain, *self.model.kernel_args,
                          C.DRI_OMEGA, C.DRI_ZETA, rec, rec_stride)
         s.t = s.t + n * dt
         return int(status)

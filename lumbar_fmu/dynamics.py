@@ -17,7 +17,14 @@ import math
 
 from numba import njit
 
+from .muscles import apply_strands
+from .planar import FAST, cos_sin, rotate
+from .tissue import apply_tissue, column_length
+
+from .iap import apply_iap
 from .layout import (
+    IP_AREA, IP_DX, IP_DZ, IP_FX, IP_FZ, IP_KV, IP_ON, IP_PREF, IP_VREF, NG, NQ, OUT_MUSCLE,
+    TS_KINF, TS_L0,
     ABDOMEN, CP_CN, CP_CT, CP_KN, CP_KT, CP_RX, CP_RZ, CP_X0, CP_Z0, JG_CA, JG_SA, JG_RLO_X,
     JG_RLO_Z, JG_RUP_X, JG_RUP_Z, JL_CAX, JL_CB, JL_CS, JL_KB, JL_KB0, JL_KC, JL_KS, JL_KT,
     JL_PHI0, JL_PHIREF, JL_TOE, MODE_POTTED, NB, NJ, OPT_G, OPT_MODE, OPT_MU, OPT_POSTURE_C, OPT_POSTURE_K, OPT_TORSO_RX, OPT_TORSO_RZ,
@@ -75,12 +82,6 @@ def bending_energy(phi, kb, kb0, phiref):
 
 
 @njit(cache=True, inline="always")
-def rotate(x, z, c, s):
-    """World vector of the body-frame vector (x, z) on a body with pitch cos c, sin s."""
-    return x * c + z * s, -x * s + z * c
-
-
-@njit(cache=True, inline="always")
 def joint_gap(q, jg, j, cl, sl, cu, su):
     """World levers of joint ``j`` on its lower and upper bodies, the gap between the two joint
     points, and the joint frame (cos, sin of lower pitch + alpha)."""
@@ -95,41 +96,20 @@ def joint_gap(q, jg, j, cl, sl, cu, su):
     return rlx, rlz, rux, ruz, dx, dz, cb, sb
 
 
-FAST = {"contract", "arcp", "nsz", "reassoc"}  # no nnan/ninf: the integrator checks finiteness
-
-
-@njit(cache=True, inline="always", fastmath=FAST)
-def cos_sin(x):
-    """(cos x, sin x): Taylor polynomials to x^12 / x^13 for |x| < 0.5 rad (error < 1e-15, ten
-    times cheaper than the libm calls), libm beyond."""
-    if abs(x) < 0.5:
-        x2 = x * x
-        c = 1.0 / 479001600
-        c = -1.0 / 3628800 + x2 * c
-        c = 1.0 / 40320 + x2 * c
-        c = -1.0 / 720 + x2 * c
-        c = 1.0 / 24 + x2 * c
-        c = -0.5 + x2 * c
-        c = 1.0 + x2 * c
-        s = 1.0 / 6227020800
-        s = -1.0 / 39916800 + x2 * s
-        s = 1.0 / 362880 + x2 * s
-        s = -1.0 / 5040 + x2 * s
-        s = 1.0 / 120 + x2 * s
-        s = -1.0 / 6 + x2 * s
-        s = x * (1.0 + x2 * s)
-        return c, s
-    return math.cos(x), math.sin(x)
-
-
 @njit(cache=True, fastmath=FAST, error_model="numpy")
-def evaluate(q, v, drv, drv_acc, mass, imass, jg, jl, ties, cps, opt, acc, out, work):
+def evaluate(q, v, drv, drv_acc, act, branch, mcache, recompute, mass, imass, jg, jl, ties, cps,
+             opt, strands, mus, tissue, iap, acc, out, work):
     """Accelerations ``acc`` (3 NB) and outputs ``out`` at positions ``q`` and velocities ``v``.
 
     ``drv`` = (z, vz, x, vx) of the driver: the seat pan (seated) or the sacrum's axial
-    displacement (potted). ``drv_acc`` is its vertical acceleration (m/s^2). ``mass`` holds
-    (m, m, I) per body; ``imass`` its inverse on free DOF and 0 on fixed or driven ones. ``work``
-    is a scratch buffer of NWORK values.
+    displacement (potted). ``drv_acc`` is its vertical acceleration (m/s^2). ``act``: the 11 muscle
+    activations; ``branch``: the passive tissue's Prony forces; ``mcache``: the strands' forces of
+    their last evaluation (``muscles.apply_strands``), recomputed here when ``recompute`` is true,
+    else reused (the integrator's multirate). ``mass`` holds (m, m, I) per body;
+    ``imass`` its inverse on free DOF and 0 on fixed or driven ones. ``work`` is a scratch buffer of
+    NWORK values. ``strands``, ``mus``, ``tissue``, ``iap`` are all None for the bare spine (Numba
+    then compiles the kernel without the musculature's code), else arrays. One function body, the
+    helpers inlined: calls between Numba functions that pass arrays cost tens of ns each.
     """
     g = opt[OPT_G]
     potted = opt[OPT_MODE] == MODE_POTTED
@@ -230,6 +210,23 @@ def evaluate(q, v, drv, drv_acc, mass, imass, jg, jl, ties, cps, opt, acc, out, 
             seat_fz += fn
     out[OUT_SEAT_FZ] = seat_fz
 
+    # muscles, passive trunk tissue, intra-abdominal pressure (outputs stay 0 in the bare model)
+    if strands is not None:
+        t_abd = 0.0
+        if strands.shape[0] > 0:
+            if recompute:
+                apply_strands(q, v, work, strands, mus, act, mcache)
+            for i in range(NQ):
+                acc[i] += mcache[i]
+            for g in range(NG):
+                out[OUT_MUSCLE + g] = mcache[NQ + g]
+            t_abd = mcache[NQ + NG]
+        if tissue.shape[0] > 0:
+            apply_tissue(q, work, tissue, branch, acc, out)
+        if iap[IP_ON] != 0.0:
+            apply_iap(q, work, iap, t_abd, acc, out)
+
+    potted = opt[OPT_MODE] == MODE_POTTED
     for i in range(3 * NB):
         acc[i] *= imass[i]
     if potted:
@@ -242,14 +239,18 @@ def evaluate(q, v, drv, drv_acc, mass, imass, jg, jl, ties, cps, opt, acc, out, 
     out[OUT_PELVIS_AZ] = acc[3 * SACRUM + 1]
     out[OUT_DRIVER_Z] = drv[0]
     # OUT_ENERGY and OUT_DRI_X are filled by the integrator, which owns those states
-    return seat_fz
+    return out[OUT_SEAT_FZ]
+
+
 
 
 @njit(cache=True)
-def potential_energy(q, drv, mass, imass, jg, jl, ties, cps, opt):
+def potential_energy(q, drv, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap):
     """Elastic plus gravitational potential energy (J) at positions ``q``; for conservation checks.
 
-    Valid while the seat contact is closed and its fore-aft restraint is below its Coulomb limit.
+    Valid while the seat contact is closed and its fore-aft restraint is below its Coulomb limit,
+    and for the conservative parts only: no active or passive muscle strands, no Prony branches,
+    the intra-abdominal pressure without wall tension.
     """
     g = opt[OPT_G]
     e = 0.0
@@ -285,5 +286,19 @@ def potential_energy(q, drv, mass, imass, jg, jl, ties, cps, opt):
                 e += 0.5 * cps[k, CP_KN] * pen * pen
                 ux = q[3 * SACRUM] + rx - cps[k, CP_X0] - drv[2]
                 e += 0.5 * cps[k, CP_KT] * ux * ux
+    if tissue is None:
+        return e
+    for k in range(tissue.shape[0]):
+        dl = column_length(q, tissue, k) - tissue[k, TS_L0]
+        e += 0.5 * tissue[k, TS_KINF] * dl * dl
+    if iap[IP_ON] != 0.0:
+        tt = q[3 * T11 + 2]
+        tp = q[3 * SACRUM + 2]
+        rdx, rdz = rotate(iap[IP_DX], iap[IP_DZ], math.cos(tt), math.sin(tt))
+        rfx, rfz = rotate(iap[IP_FX], iap[IP_FZ], math.cos(tp), math.sin(tp))
+        dx = q[3 * T11] + rdx - q[3 * SACRUM] - rfx
+        dz = q[3 * T11 + 1] + rdz - q[3 * SACRUM + 1] - rfz
+        vol = iap[IP_AREA] * math.sqrt(dx * dx + dz * dz)
+        e += -iap[IP_PREF] * vol + 0.5 * iap[IP_KV] * (iap[IP_VREF] - vol) ** 2
     return e
 

@@ -20,22 +20,42 @@ import dataclasses
 import numpy as np
 
 from .dynamics import evaluate
-from .layout import CP_KN, JL_PHI0, NJ, NOUT, NQ, NWORK, OPT_G, SACRUM
+from .layout import (
+    NMC, NPRONY, CP_KN, IACT, IP_AREA, IP_ON, IP_PREF, IP_VREF, IXS, JL_PHI0, NG, NJ, NOUT, NQ, NSTATE, NWORK, OPT_G, OUT_IAP, SACRUM,
+    ITIS_L,
+)
 from .model import Model
+from .tissue import column_length
 
 
 class EquilibriumError(RuntimeError):
     """The static solve did not converge, or the equilibrium is unstable."""
 
 
-def generalized_forces(model: Model, q: np.ndarray, jl: np.ndarray | None = None) -> np.ndarray:
-    """Net generalized force (N, N, N m per body) at rest at positions ``q``; zero on fixed DOF."""
+def rest_states(model: Model, q: np.ndarray) -> np.ndarray:
+    """The extra states (layout IXS...) at rest: activations at their targets, Prony branches
+    relaxed, the tissue columns' lengths at ``q``."""
+    xs = np.zeros(NSTATE - IXS)
+    xs[IACT - IXS:IACT - IXS + NG] = model.targets
+    for k in range(model.tissue.shape[0]):
+        xs[ITIS_L - IXS + k] = column_length(q, model.tissue, k)
+    return xs
+
+
+def _forces(model: Model, q: np.ndarray, jl: np.ndarray, iap: np.ndarray) -> tuple:
     acc = np.zeros(NQ)
     out = np.zeros(NOUT)
-    mass, free, jg, jl0, ties, cps, opt = model.arrays
-    evaluate(q, np.zeros(NQ), np.zeros(4), 0.0, mass, free, jg, jl0 if jl is None else jl, ties,
-             cps, opt, acc, out, np.empty(NWORK))
-    return acc * model.mass
+    mass, imass, jg, _, ties, cps, opt, strands, mus, tissue, iap0 = model.arrays
+    xs = rest_states(model, q)
+    evaluate(q, np.zeros(NQ), np.zeros(4), 0.0, xs[:NG], xs[NG:NG + 2 * NPRONY], np.zeros(NMC), True,
+             mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, None if iap0 is None else iap, acc, out,
+             np.empty(NWORK))
+    return acc * model.mass, out
+
+
+def generalized_forces(model: Model, q: np.ndarray, jl: np.ndarray | None = None) -> np.ndarray:
+    """Net generalized force (N, N, N m per body) at rest at positions ``q``; zero on fixed DOF."""
+    return _forces(model, q, model.jl if jl is None else jl, model.iap)[0]
 
 
 def stiffness_matrix(model: Model, q: np.ndarray, idx: np.ndarray | None = None,
@@ -80,51 +100,80 @@ def static_equilibrium(model: Model, hold_posture: bool | None = None, tol: floa
                        max_iter: int = 80) -> tuple[np.ndarray, Model]:
     """Static equilibrium under gravity: positions (3 NB) and the model it holds for.
 
-    ``hold_posture`` (default: on when the model has a seat contact) keeps the anatomical vertebral
-    pitches and solves for the bending rest angles instead (see the module docstring); the model
-    returned then carries those rest angles. Raises ``EquilibriumError`` when the residual does not
-    fall below ``tol`` (N) or when the tangent stiffness at the solution is not positive definite.
+    ``hold_posture`` (default: on for the seated bare spine, off with the musculature, whose
+    activations hold the posture) keeps the anatomical vertebral pitches and solves for the bending
+    rest angles instead (see the module docstring). With the intra-abdominal pressure on, the
+    baseline is equilibrated first: with no active muscle, the reference volume V_ref is solved so
+    that the pressure at rest equals the baseline (933 Pa), and the model returned carries that V_ref
+    for every activation. Raises ``EquilibriumError`` when the residual does not fall below ``tol``
+    (N) or when the tangent stiffness at the solution is not stable.
     """
     if hold_posture is None:
-        hold_posture = len(model.cps) > 0
+        hold_posture = len(model.cps) > 0 and not model.muscles
+    if model.iap[IP_ON] != 0.0:
+        baseline = model.with_targets(np.zeros(NG))
+        _, base = _solve(baseline, hold_posture, tol, max_iter, free_vref=True)
+        iap = model.iap.copy()
+        iap[IP_VREF] = base.iap[IP_VREF]
+        model = dataclasses.replace(model, iap=iap)
+    return _solve(model, hold_posture, tol, max_iter, free_vref=False)
+
+
+def _solve(model: Model, hold_posture: bool, tol: float, max_iter: int,
+           free_vref: bool) -> tuple[np.ndarray, Model]:
     q0 = model.q_ref.copy()
     free = np.flatnonzero(model.free > 0)
-    if len(free) == 0:
+    if len(free) == 0 and not free_vref:
         return q0, model
     if len(model.cps):
         # start with the occupant sunk evenly into the seat contact by its weight
         sink = model.total_mass * model.opt[OPT_G] / float(np.sum(model.cps[:, CP_KN]))
         q0[1::3] -= sink * model.free[1::3]
-    jl = model.jl.copy()
     if hold_posture:
         held = np.array([3 * b + 2 for b in range(SACRUM + 1, SACRUM + 1 + NJ)])
-        solve = np.array([i for i in free if i not in set(held)])
+        solve = np.array([i for i in free if i not in set(held)], dtype=int)
     else:
         held = np.zeros(0, dtype=int)
         solve = free
     n_q = len(solve)
+    n_h = len(held)
+    p_target = model.iap[IP_PREF] if free_vref else 0.0
+    v_scale = model.iap[IP_AREA] * 1e-3  # volume of 1 mm of cavity height (m^3)
 
     def unpack(x):
         q = q0.copy()
         q[solve] = x[:n_q]
-        jl_x = jl.copy()
+        jl = model.jl.copy()
         if hold_posture:
-            jl_x[:, JL_PHI0] = x[n_q:]
-        return q, jl_x
+            jl[:, JL_PHI0] = x[n_q:n_q + n_h]
+        iap = model.iap
+        if free_vref:
+            iap = iap.copy()
+            iap[IP_VREF] = model.iap[IP_VREF] + x[n_q + n_h] * v_scale
+        return q, jl, iap
 
     def residual(x):
-        q, jl_x = unpack(x)
-        return generalized_forces(model, q, jl_x)[free]
+        q, jl, iap = unpack(x)
+        f, out = _forces(model, q, jl, iap)
+        r = f[free]
+        if free_vref:
+            r = np.append(r, out[OUT_IAP] - p_target)
+        return r
 
-    x0 = np.concatenate([q0[solve], np.zeros(len(held))])
-    lim = np.concatenate([np.where(solve % 3 == 2, 0.035, 2e-3), np.full(len(held), 0.035)])
-    hstep = np.concatenate([np.full(n_q, 1e-9), np.full(len(held), 1e-9)])
+    x0 = np.concatenate([q0[solve], np.zeros(n_h), np.zeros(1 if free_vref else 0)])
+    lim = np.concatenate([np.where(solve % 3 == 2, 0.035, 2e-3), np.full(n_h, 0.035),
+                          np.full(1 if free_vref else 0, 5.0)])
+    hstep = np.concatenate([np.full(n_q, 1e-9), np.full(n_h, 1e-9), np.full(1 if free_vref else 0, 1e-6)])
     x = _newton(residual, x0, lim, tol, max_iter, hstep)
-    q, jl_x = unpack(x)
-    solved = dataclasses.replace(model, jl=jl_x)
-    k = stiffness_matrix(solved, q)
-    ev = np.linalg.eigvalsh(0.5 * (k + k.T))
-    if ev[0] <= 0.0:
-        raise EquilibriumError(
-            f"the static posture is unstable (smallest tangent stiffness eigenvalue {ev[0]:.3g})")
+    q, jl, iap = unpack(x)
+    solved = dataclasses.replace(model, jl=jl, iap=iap)
+    if len(free):
+        k = stiffness_matrix(solved, q)
+        if model.muscles:
+            ev = np.linalg.eigvals(k).real  # muscle forces are not conservative
+        else:
+            ev = np.linalg.eigvalsh(0.5 * (k + k.T))
+        if np.min(ev) <= 0.0:
+            raise EquilibriumError(
+                f"the static posture is unstable (smallest tangent stiffness eigenvalue {np.min(ev):.3g})")
     return q, solved

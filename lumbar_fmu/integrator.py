@@ -8,26 +8,33 @@ Scheme (kick-drift-kick), per step of ``dt``::
 
 It is second order, symplectic for the conservative part, and costs one evaluation per step (the
 last evaluation is reused as the first of the next step). Explicit: stable while
-``omega_max dt < 2`` for the stiffest joint mode and ``dt c / m < 2`` for the stiffest damper,
-which the default step (``constants.DEFAULT_DT``) satisfies by a wide margin.
+``omega_max dt < 2`` for the stiffest joint mode and ``dt c / m < 2`` for the stiffest damper;
+``timestep.py`` finds that limit and ``constants.DEFAULT_DT`` keeps half of it.
 
-The driver (seat pan, or the sacral displacement of the potted experiment) and the DRIz oscillator
-are integrated in the same loop from the input acceleration table. The internal step is independent
-of any communication step: callers advance any whole number of steps with an input table sampled at
-the step times.
+Between the drift and the evaluation the first-order states advance exactly over the step: the
+muscle activations toward their targets (held over the step) and the passive tissue's Prony
+branches for the column length change of the step. The driver (seat pan, or the sacral
+displacement of the potted experiment) and the DRIz oscillator are integrated in the same loop
+from the input acceleration table. The internal step is independent of any communication step.
 """
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from numba import njit
 
+from .constants import MUSCLE_UPDATE_EVERY
 from .dynamics import evaluate
 from .layout import (
-    DRV_VX, DRV_VZ, DRV_X, DRV_Z, IDRI, IDRV, IQ, IV, J_T12L1, MODE_POTTED, NJ, NOUT, NQ, NWORK,
-    OPT_MODE, OPT_SACRUM_Z0, OUT_COMPRESSION, OUT_DRI_X, OUT_ENERGY, OUT_FX, OUT_FZ, OUT_MY,
-    SACRUM, TR_DRI_XMAX, TR_ENERGY, TR_ENERGY_AT_PEAK, TR_MAX_COMPRESSION, TR_PEAK_FX, TR_PEAK_FZ,
-    TR_PEAK_MY, TR_T_FZ,
+    DRV_VX, DRV_VZ, DRV_X, DRV_Z, IACT, IDRI, IDRV, IMC, IQ, ISTEP, ITIS, ITIS_L, IV, J_T12L1,
+    MODE_POTTED, NMC,
+    MP_TAU_ACT, MP_TAU_DEACT, MP_U, NG, NJ, NOUT, NPRONY, NQ, NWORK, OPT_MODE, OPT_SACRUM_Z0,
+    OUT_COMPRESSION, OUT_DRI_X, OUT_ENERGY, OUT_FX, OUT_FZ, OUT_IAP, OUT_MY, SACRUM, TR_DRI_XMAX,
+    TR_ENERGY, TR_ENERGY_AT_PEAK, TR_MAX_COMPRESSION, TR_MIN_IAP, TR_PEAK_FX, TR_PEAK_FZ,
+    TR_PEAK_IAP, TR_PEAK_MY, TR_T_FZ,
 )
+from .tissue import prony_factors, update_tissue
 
 
 @njit(cache=True)
@@ -51,6 +58,11 @@ def track_update(track, out, t, energy, dri_x):
             track[TR_MAX_COMPRESSION + j] = c
     if dri_x > track[TR_DRI_XMAX]:
         track[TR_DRI_XMAX] = dri_x
+    p = out[OUT_IAP]
+    if p > track[TR_PEAK_IAP]:
+        track[TR_PEAK_IAP] = p
+    if p < track[TR_MIN_IAP]:
+        track[TR_MIN_IAP] = p
     track[TR_ENERGY] = energy
 
 
@@ -81,18 +93,34 @@ def place_driven(y, opt):
         y[IV + 3 * SACRUM + 1] = y[DRV_VZ]
 
 
+@njit(cache=True, inline="always")
+def advance_first_order(q, act, branch, lengths, strands, mus, tissue, e_act, e_deact, decay, gain):
+    """One step of the first-order states: activations toward their targets (exact for a held
+    target; ``e_act``, ``e_deact`` = exp(-dt/tau)) and the passive tissue's Prony branches (exact for
+    a length linear over the step; factors of ``tissue.prony_factors``)."""
+    if strands.shape[0] > 0:
+        for g in range(NG):
+            u = mus[MP_U + g]
+            e = e_act if u > act[g] else e_deact
+            act[g] = u + (act[g] - u) * e
+    if tissue.shape[0] > 0:
+        update_tissue(q, tissue, branch, lengths, decay, gain)
+
+
 @njit(cache=True)
-def prime(y, acc, out, a_z, mass, imass, jg, jl, ties, cps, opt):
+def prime(y, acc, out, a_z, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap):
     """Fill ``acc`` and ``out`` at the state ``y``; call once before the first ``advance``."""
     place_driven(y, opt)
-    evaluate(y[IQ:IQ + NQ], y[IV:IV + NQ], y[IDRV:IDRV + 4], a_z, mass, imass, jg, jl, ties, cps,
-             opt, acc, out, np.empty(NWORK))
+    evaluate(y[IQ:IQ + NQ], y[IV:IV + NQ], y[IDRV:IDRV + 4], a_z, y[IACT:IACT + NG],
+             y[ITIS:ITIS + 2 * NPRONY], y[IMC:IMC + NMC], True, mass, imass, jg, jl, ties, cps, opt,
+             strands, mus, tissue, iap, acc, out, np.empty(NWORK))
+    y[ISTEP] = 0.0
     out[OUT_DRI_X] = y[IDRI]
 
 
 @njit(cache=True, error_model="numpy")
-def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, opt,
-            dri_w, dri_z, rec, rec_stride):
+def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, opt, strands, mus,
+            tissue, iap, dri_w, dri_z, rec, rec_stride):
     """Advance the state ``y`` by ``n`` steps of ``dt`` (s) from time ``t0`` (s).
 
     ``ain[k]`` = (az, ax): the kinematic driver acceleration (m/s^2) at ``t0 + k dt``, k = 0..n; a
@@ -100,7 +128,7 @@ def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, 
     ``acc`` and ``out`` hold the accelerations and outputs at the entry state (see ``prime``) and
     are left at the exit state. Every ``rec_stride`` steps the outputs are copied into the next row
     of ``rec`` (nothing when ``rec`` has no rows). Returns 0, or the 1-based step at which the state
-    stopped being finite.
+    stopped being finite. ``strands``, ``mus``, ``tissue``, ``iap``: all None (bare spine) or arrays.
     """
     two_zw = 2.0 * dri_z * dri_w
     w2 = dri_w * dri_w
@@ -110,9 +138,21 @@ def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, 
     drv = y[IDRV:IDRV + 4]
     q = y[IQ:IQ + NQ]
     v = y[IV:IV + NQ]
+    act = y[IACT:IACT + NG]
+    branch = y[ITIS:ITIS + 2 * NPRONY]
+    lengths = y[ITIS_L:ITIS_L + 2]
+    mcache = y[IMC:IMC + NMC]
     vp = v.copy()
     work = np.empty(NWORK)
     held = ain.shape[0] == 1
+    decay = np.zeros(2 * NPRONY)
+    gain = np.zeros(2 * NPRONY)
+    e_act = 0.0
+    e_deact = 0.0
+    if strands is not None:
+        e_act = math.exp(-dt / mus[MP_TAU_ACT])
+        e_deact = math.exp(-dt / mus[MP_TAU_DEACT])
+        prony_factors(tissue, dt, decay, gain)
     for k in range(n):
         k0 = 0 if held else k
         k1 = 0 if held else k + 1
@@ -140,10 +180,19 @@ def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, 
         xa = a1z - two_zw * (y[IDRI + 1] + h * xa) - w2 * y[IDRI]
         y[IDRI + 1] += h * xa
         place_driven(y, opt)
+        # first-order states: activations toward their targets, Prony branches of the tissue
+        if strands is not None:
+            advance_first_order(q, act, branch, lengths, strands, mus, tissue, e_act, e_deact, decay,
+                                gain)
         for i in range(NQ):
             if imass[i] == 0.0:
                 vp[i] = v[i]
-        evaluate(q, vp, drv, a1z, mass, imass, jg, jl, ties, cps, opt, acc, out, work)
+        y[ISTEP] += 1.0
+        recompute = y[ISTEP] >= MUSCLE_UPDATE_EVERY
+        if recompute:
+            y[ISTEP] = 0.0
+        evaluate(q, vp, drv, a1z, act, branch, mcache, recompute, mass, imass, jg, jl, ties, cps, opt,
+                 strands, mus, tissue, iap, acc, out, work)
         for i in range(NQ):
             if imass[i] != 0.0:
                 v[i] += h * acc[i]

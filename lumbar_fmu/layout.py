@@ -46,13 +46,50 @@ MODE_SEATED, MODE_POTTED = 0, 1
 # Work buffer of the force kernel: cos and sin of every body's pitch
 NWORK = 2 * NB
 
+# Muscle groups (brief section 4), in the contract's order
+GROUPS = ("EXTOBL", "INTOBL", "RECTABD", "THMULT", "LUMULT", "LOPLU", "ILPLU", "LOPTH", "ILPTH",
+          "PSOAS", "QULUM")
+NG = 11
+
+# Muscle strands: origin body and lever, insertion body and lever (body frames), lateral offset
+# squared, constant extra path length, F0 (both sides), 1/optimal length, 1/vmax, group, abdominal
+(ST_BO, ST_OX, ST_OZ, ST_BI, ST_IX, ST_IZ, ST_DY2, ST_EXTRA, ST_F0, ST_INV_L0, ST_INV_VMAX,
+ ST_GROUP, ST_ABD) = range(13)
+NST = 13
+
+# Muscle parameters vector: Winters/Thelen/Millard shape parameters, time constants, target
+# activations of the 11 groups
+(MP_SK, MP_FVML, MP_FVSH, MP_KPE, MP_E0, MP_DAMP, MP_TAU_ACT, MP_TAU_DEACT, MP_INV_SK,
+ MP_INV_FVSH, MP_KPE_E0, MP_INV_PE) = range(12)  # the last four: derived, for the kernel's speed
+MP_U = 12
+NMP = MP_U + NG
+
+# Passive tissue columns: end a (body, lever), end b (body, lever), rest length, long-term stiffness,
+# five Prony stiffnesses and rates
+(TS_BA, TS_AX, TS_AZ, TS_BB, TS_BX, TS_BZ, TS_L0, TS_KINF) = range(8)
+TS_K = 8
+TS_BETA = 13
+NTS = 18
+NPRONY = 5
+
+# Intra-abdominal pressure parameters
+(IP_ON, IP_KV, IP_AREA, IP_DX, IP_DZ, IP_FX, IP_FZ, IP_VREF, IP_LAMBDA, IP_PREF) = range(10)
+NIP = 10
+
 # State vector: positions (3 NB), velocities (3 NB), driver (z, vz, x, vx), DRI oscillator (x, v)
 NQ = 3 * NB
 IQ, IV = 0, NQ
 IDRV = 2 * NQ
 DRV_Z, DRV_VZ, DRV_X, DRV_VX = IDRV, IDRV + 1, IDRV + 2, IDRV + 3
 IDRI = IDRV + 4
-NSTATE = IDRI + 2
+IACT = IDRI + 2                     # NG activations
+ITIS = IACT + NG                    # 2 x NPRONY Prony branch forces (N)
+ITIS_L = ITIS + 2 * NPRONY          # 2 column lengths at the last step (m)
+IMC = ITIS_L + 2                    # muscle cache: generalized forces (NQ), group tensions (NG),
+NMC = NQ + NG + 1                   #   abdominal-wall tension, from the last strand evaluation
+ISTEP = IMC + NMC                   # internal steps since the last strand evaluation
+NSTATE = ISTEP + 1
+IXS = IACT                          # the extra states the force kernel reads
 
 # Instantaneous outputs: joint loads (Fz, Fx, My for each joint, kernel order), then the rest
 OUT_FZ, OUT_FX, OUT_MY = 0, NJ, 2 * NJ
@@ -63,7 +100,10 @@ OUT_DRIVER_Z = OUT_SEAT_FZ + 3
 OUT_ENERGY = OUT_SEAT_FZ + 4
 OUT_DRI_X = OUT_SEAT_FZ + 5
 OUT_COMPRESSION = OUT_SEAT_FZ + 6  # NJ: joint compression (m)
-NOUT = OUT_COMPRESSION + NJ
+OUT_MUSCLE = OUT_COMPRESSION + NJ  # NG: group tension (N, both sides)
+OUT_IAP = OUT_MUSCLE + NG          # intra-abdominal pressure (Pa, gauge)
+OUT_TISSUE = OUT_IAP + 1           # 2: passive column tension (N)
+NOUT = OUT_TISSUE + 2
 
 # Running quantities since t = 0 (the FMU's peaks, risk, DRIz come from these)
 TR_PEAK_FZ = 0               # NJ: max compression
@@ -74,4 +114,6 @@ TR_DRI_XMAX = 4 * NJ         # max DRI compression (m)
 TR_ENERGY = TR_DRI_XMAX + 1  # work of T12/L1 compression over the driver displacement (J)
 TR_ENERGY_AT_PEAK = TR_DRI_XMAX + 2
 TR_MAX_COMPRESSION = TR_DRI_XMAX + 3  # NJ: largest compression of each joint (m)
-NTRACK = TR_MAX_COMPRESSION + NJ
+TR_PEAK_IAP = TR_MAX_COMPRESSION + NJ
+TR_MIN_IAP = TR_PEAK_IAP + 1
+NTRACK = TR_MIN_IAP + 1

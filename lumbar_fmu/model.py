@@ -8,12 +8,18 @@ Two boundary conditions share the same equations (brief sections 2 and 9):
   driver (seat-pan acceleration input).
 - ``potted``: the seed's osteoligamentous experiment. T12 (and T11 above it) fixed, the sacrum
   driven axially by the driver (no AP motion, no rotation), L1-L5 free, no torso, no soft tissue.
+- ``standing``: the activation-optimisation setup (brief section 7): sacrum fixed, every other
+  body free in the sagittal plane, gravity, no seat.
+
+With ``muscles`` the 11 Hill-type groups (``muscles.py``, targets ``activation``) and the passive
+trunk tissue (``tissue.py``) join; with ``iap`` the intra-abdominal pressure (``iap.py``).
 
 All positions are in the reference (unloaded) configuration with every pitch zero, so a body
 frame starts aligned with the world frame; body-frame levers are world offsets from the body CG.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -30,9 +36,13 @@ from .layout import (
     OPT_TORSO_RX, OPT_TORSO_RZ,
     SACRUM, T11, T12, TI_BODY, TI_C, TI_D0X, TI_D0Z, TI_K, TI_RX, TI_RZ,
 )
+from .iap import iap_array
+from .layout import IP_ON, MP_U, NG, NST, NTS, ST_ABD, ST_F0
+from .muscles import muscle_parameters, strand_array
 from .subjects import Subject, get_subject
+from .tissue import tissue_array
 
-BOUNDARIES = ("seated", "potted")
+BOUNDARIES = ("seated", "potted", "standing")
 
 
 @dataclass(frozen=True)
@@ -51,6 +61,22 @@ class JointParameters:
 
 
 @dataclass(frozen=True)
+class MuscleParameters:
+    """Tunable muscle, tissue and IAP parameters (defaults from ``constants``)."""
+
+    pcsa_sf: float = C.PCSA_SF
+    isostress_sf: float = C.ISOSTRESS_SF
+    edotmax: float = C.EDOTMAX
+    fvml: float = C.FV_MAX_LENGTHENING
+    fvsh: float = C.FV_SHAPE
+    sk: float = C.FL_SHAPE_SK
+    pass_stiff_sf: float = C.PASS_STIFF_SF
+    elr_sf: float = C.ELR_SF
+    disp_sf: tuple = (1.0, 1.0, 1.0)
+    iap_baseline: float = C.IAP_BASELINE
+
+
+@dataclass(frozen=True)
 class Model:
     """Flat arrays of one assembled model. Kernels take these arrays, never this object."""
 
@@ -64,13 +90,44 @@ class Model:
     ties: np.ndarray  # (n, NTI) abdominal ties
     cps: np.ndarray  # (n, NCP) seat contact points
     opt: np.ndarray  # (NOPT,) options
+    strands: np.ndarray  # (n, NST) muscle strands (none without muscles)
+    mus: np.ndarray  # (NMP,) muscle parameters and the 11 target activations
+    tissue: np.ndarray  # (n, NTS) passive tissue columns (none without muscles)
+    iap: np.ndarray  # (NIP,) intra-abdominal pressure
     q_ref: np.ndarray  # (3 NB,) reference positions
     bone_cg: np.ndarray  # (8, 2) vertebral bone CGs at reference (m)
+    muscles: bool = False
+
+    @property
+    def full(self) -> bool:
+        """Muscles, passive tissue or IAP present."""
+        return bool(self.strands.shape[0] or self.tissue.shape[0] or self.iap[IP_ON] != 0.0)
+
+    @property
+    def extras(self) -> tuple:
+        """(strands, mus, tissue, iap), or four None for the bare spine: the kernels compile the
+        None case without the musculature's code."""
+        return (self.strands, self.mus, self.tissue, self.iap) if self.full else (None,) * 4
 
     @property
     def arrays(self) -> tuple:
-        """The kernel argument tuple (mass, imass, jg, jl, ties, cps, opt)."""
-        return (self.mass, self.imass, self.jg, self.jl, self.ties, self.cps, self.opt)
+        """The kernel argument tuple (mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap)."""
+        return (self.mass, self.imass, self.jg, self.jl, self.ties, self.cps, self.opt) + self.extras
+
+    @property
+    def kernel_args(self) -> tuple:
+        return self.arrays
+
+    @property
+    def targets(self) -> np.ndarray:
+        """The 11 target activations."""
+        return self.mus[MP_U:MP_U + NG].copy()
+
+    def with_targets(self, targets) -> "Model":
+        """The same model with other target activations."""
+        mus = self.mus.copy()
+        mus[MP_U:MP_U + NG] = targets
+        return dataclasses.replace(self, mus=mus)
 
     @property
     def total_mass(self) -> float:
@@ -155,14 +212,18 @@ def joint_laws(subject: Subject, params: JointParameters = JointParameters()) ->
 
 def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated", *,
                 gravity: float = C.GRAVITY, accelerometer_input: bool = False,
-                joints: JointParameters = JointParameters()) -> Model:
-    """Assemble the model arrays for ``subject`` under ``boundary`` (``seated`` or ``potted``)."""
+                joints: JointParameters = JointParameters(), muscles: bool = False,
+                iap: bool = False, activation=None,
+                muscle_params: MuscleParameters = MuscleParameters()) -> Model:
+    """Assemble the model arrays for ``subject`` under ``boundary`` (``seated``, ``potted`` or
+    ``standing``). ``activation``: the 11 target activations (0-1) when ``muscles`` is on."""
     subject = get_subject(subject)
     if boundary not in BOUNDARIES:
         raise ValueError(f"unknown boundary {boundary!r}: accepted {', '.join(BOUNDARIES)}")
     if not (math.isfinite(gravity) and 0.0 <= gravity <= 30.0):
         raise ValueError(f"gravity {gravity!r} m/s2 outside the accepted range 0-30 m/s2")
     seated = boundary == "seated"
+    standing = boundary == "standing"
     s = subject.geometry
     bone, joint_pos = _geometry(s)
     vert = _vertebrae(subject)
@@ -176,7 +237,7 @@ def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated"
     for b, name in enumerate(BODY_NAMES[:8]):
         bodies[b] = (vert[name][0], bone[name], vert[name][1])
     torso_pos = np.array([C.TORSO_X, C.TORSO_Z]) * s
-    if seated:
+    if seated or standing:
         mr = subject.mass
         pelvis = (C.PELVIS_MASS * mr, np.array([C.PELVIS_X, C.PELVIS_Z]) * s,
                   C.PELVIS_PITCH_INERTIA * mr * s * s)
@@ -194,6 +255,9 @@ def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated"
         q_ref[3 * b:3 * b + 2] = cg
     if seated:
         free[:3 * 8] = 1.0
+        free[3 * ABDOMEN:3 * ABDOMEN + 2] = 1.0
+    elif standing:
+        free[3:3 * 8] = 1.0
         free[3 * ABDOMEN:3 * ABDOMEN + 2] = 1.0
     else:
         for b in range(1, T12):  # L5 ... L1
@@ -214,9 +278,28 @@ def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated"
 
     ties = np.zeros((0, NTI))
     cps = np.zeros((0, NCP))
-    if seated:
+    if seated or standing:
         ties = _abdominal_ties(mass, q_ref, s)
+    if seated:
         cps = _contact(mass, free, q_ref, s)
+
+    # muscles, passive tissue, IAP
+    body_cg = q_ref.reshape(-1, 3)[:, :2]
+    mp = muscle_params
+    targets = np.zeros(NG) if activation is None else np.asarray(activation, dtype=float)
+    if targets.shape != (NG,) or not np.all(np.isfinite(targets)) or np.any(targets < 0) or np.any(targets > 1):
+        raise ValueError(f"activations must be {NG} values in 0-1, got {activation!r}")
+    if muscles:
+        strands = strand_array(subject, body_cg, s, mp.pcsa_sf, mp.isostress_sf, mp.edotmax,
+                               mp.disp_sf)
+        tissue = tissue_array(body_cg, s, mp.pass_stiff_sf, mp.elr_sf)
+    else:
+        strands = np.zeros((0, NST))
+        tissue = np.zeros((0, NTS))
+    mus = muscle_parameters(targets, mp.sk, mp.fvml, mp.fvsh)
+    wall = strands if muscles else strand_array(subject, body_cg, s)  # wall coupling of the IAP
+    abd_f0 = float(np.sum(wall[:, ST_F0] * wall[:, ST_ABD]))
+    iap_arr = iap_array(iap, body_cg, s, abd_f0, mp.iap_baseline)
 
     opt = np.zeros(NOPT)
     opt[OPT_G] = gravity
@@ -225,10 +308,12 @@ def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated"
     opt[OPT_TORSO_RX:OPT_TORSO_RZ + 1] = torso_pos - q_ref[3 * T11:3 * T11 + 2]
     opt[OPT_SACRUM_Z0] = q_ref[3 * SACRUM + 1]
     opt[OPT_ACCEL_INPUT] = 1.0 if accelerometer_input else 0.0
-    if seated:
+    if seated and not muscles:
+        # the bare spine's stand-in for muscle tone; with the musculature the muscles hold posture
         opt[OPT_POSTURE_K] = C.POSTURE_STIFFNESS
         opt[OPT_POSTURE_C] = C.POSTURE_DAMPING
-    return Model(subject, boundary, mass, free, free / mass, jg, jl, ties, cps, opt, q_ref, bone_cg)
+    return Model(subject, boundary, mass, free, free / mass, jg, jl, ties, cps, opt, strands, mus,
+                 tissue, iap_arr, q_ref, bone_cg, muscles)
 
 
 def _abdominal_ties(mass: np.ndarray, q_ref: np.ndarray, s: float) -> np.ndarray:

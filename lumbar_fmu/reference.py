@@ -14,12 +14,14 @@ from scipy.integrate import solve_ivp
 
 from . import constants as C
 from .dynamics import evaluate
-from .equilibrium import static_equilibrium
+from .equilibrium import rest_states, static_equilibrium
 from .layout import (
     DRV_VZ, DRV_Z, IDRI, IDRV, IQ, IV, J_T12L1, MODE_POTTED, NJ, NOUT, NQ, NSTATE, NWORK, OPT_MODE,
     OPT_SACRUM_Z0, OUT_FX, OUT_FZ, OUT_MY, SACRUM,
 )
+from .layout import IACT, ITIS, IXS, NMC, MP_TAU_ACT, MP_TAU_DEACT, NG, NPRONY, TS_BETA, TS_K
 from .model import Model
+from .tissue import column_rates
 
 
 @dataclass
@@ -48,6 +50,12 @@ def integrate(model: Model, az, ax, duration: float, rtol: float = 1e-10, atol: 
     out = np.zeros(NOUT)
     work = np.empty(NWORK)
     w, zeta = C.DRI_OMEGA, C.DRI_ZETA
+    mus = model.mus
+    targets = model.targets
+    muscles = model.strands.shape[0] > 0
+    ncol = model.tissue.shape[0]
+    rates = np.zeros(max(ncol, 1))
+    mcache = np.zeros(NMC)
 
     def loads(t, y):
         q = y[IQ:IQ + NQ].copy()
@@ -56,7 +64,9 @@ def integrate(model: Model, az, ax, duration: float, rtol: float = 1e-10, atol: 
             q[3 * SACRUM + 1] = z0 + y[DRV_Z]
             v[3 * SACRUM + 1] = y[DRV_VZ]
         a_z = float(az(t))
-        evaluate(q, v, y[IDRV:IDRV + 4], a_z, *arrays, acc, out, work)
+        evaluate(q, v, y[IDRV:IDRV + 4], a_z, y[IACT:IACT + NG], y[ITIS:ITIS + 2 * NPRONY], mcache, True,
+                 *arrays,
+                 acc, out, work)
         return q, v, a_z
 
     def rhs(t, y):
@@ -70,11 +80,22 @@ def integrate(model: Model, az, ax, duration: float, rtol: float = 1e-10, atol: 
         dy[IDRV + 3] = float(ax(t))
         dy[IDRI] = y[IDRI + 1]
         dy[IDRI + 1] = a_z - 2 * zeta * w * y[IDRI + 1] - w * w * y[IDRI]
+        # activations toward their targets, Prony branches of the passive tissue
+        act = y[IACT:IACT + NG]
+        tau = np.where(targets > act, mus[MP_TAU_ACT], mus[MP_TAU_DEACT])
+        dy[IACT:IACT + NG] = (targets - act) / tau if muscles else 0.0
+        if ncol:
+            column_rates(q, v, model.tissue, rates)
+            for k in range(ncol):
+                f = y[ITIS + NPRONY * k:ITIS + NPRONY * (k + 1)]
+                dy[ITIS + NPRONY * k:ITIS + NPRONY * (k + 1)] = (
+                    model.tissue[k, TS_K:TS_K + NPRONY] * rates[k] - model.tissue[k, TS_BETA:TS_BETA + NPRONY] * f)
         dy[NSTATE] = out[OUT_FZ + J_T12L1] * y[DRV_VZ]  # strain energy of T12/L1
         return dy
 
     y0 = np.zeros(NSTATE + 1)
     y0[IQ:IQ + NQ] = q0
+    y0[IXS:NSTATE] = rest_states(model, q0)
     sol = solve_ivp(rhs, (0.0, duration), y0, method=method, rtol=rtol, atol=atol,
                     dense_output=True, max_step=1e-3)
     if not sol.success:

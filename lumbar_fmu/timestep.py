@@ -13,7 +13,7 @@ import dataclasses
 
 import numpy as np
 
-from .layout import JL_KB, JL_KB0, JL_TOE, NOUT, NQ, NWORK
+from .layout import JL_KB, JL_KB0, JL_TOE, NG, NMC, NOUT, NPRONY, NQ, NWORK
 from .model import Model
 
 #: Fraction of the critical step used by default. *Chosen*: 0.5, the margin explicit codes keep
@@ -34,15 +34,20 @@ def _stiffest(model: Model) -> Model:
 def linearised(model: Model, q: np.ndarray, h: float = 1e-8) -> tuple[np.ndarray, ...]:
     """(M, K, C) on the free DOF at positions ``q``, at rest: mass, stiffness, damping matrices."""
     from .dynamics import evaluate
+    from .equilibrium import rest_states
 
     idx = np.flatnonzero(model.free > 0)
     n = len(idx)
     k = np.zeros((n, n))
     c = np.zeros((n, n))
 
+    xs = rest_states(model, q)
+
     def force(qq, vv):
         acc = np.zeros(NQ)
-        evaluate(qq, vv, np.zeros(4), 0.0, *model.arrays, acc, np.zeros(NOUT), np.empty(NWORK))
+        evaluate(qq, vv, np.zeros(4), 0.0, xs[:NG], xs[NG:NG + 2 * NPRONY], np.zeros(NMC), True,
+                 *model.arrays, acc,
+                 np.zeros(NOUT), np.empty(NWORK))
         return (acc * model.mass)[idx]
 
     zero = np.zeros(NQ)

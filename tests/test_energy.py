@@ -15,13 +15,14 @@ from lumbar_fmu.core import Simulation
 from lumbar_fmu.dynamics import potential_energy
 from lumbar_fmu.equilibrium import static_equilibrium
 from lumbar_fmu.layout import (
-    ABDOMEN, CP_CN, CP_CT, IDRV, IQ, IV, JL_CAX, JL_CB, JL_CS, L3, NQ, OPT_POSTURE_C, T11, TI_C,
+    ABDOMEN, CP_CN, CP_CT, IDRV, IQ, IV, JL_CAX, JL_CB, JL_CS, L3, NPRONY, NQ, OPT_POSTURE_C, T11, TI_C, TS_K,
 )
 from lumbar_fmu.model import build_model
 from lumbar_fmu.timestep import linearised
 
 
-def undamped(model):
+def conservative(model):
+    """``model`` without its non-conservative parts: dampers, muscle strands (active), Prony terms."""
     jl = model.jl.copy()
     jl[:, [JL_CAX, JL_CS, JL_CB]] = 0.0
     ties = model.ties.copy()
@@ -31,7 +32,10 @@ def undamped(model):
         cps[:, [CP_CN, CP_CT]] = 0.0
     opt = model.opt.copy()
     opt[OPT_POSTURE_C] = 0.0
-    return dataclasses.replace(model, jl=jl, ties=ties, cps=cps, opt=opt)
+    tissue = model.tissue.copy()
+    tissue[:, TS_K:TS_K + NPRONY] = 0.0
+    return dataclasses.replace(model, jl=jl, ties=ties, cps=cps, opt=opt, tissue=tissue,
+                               strands=model.strands[:0])
 
 
 def energy(sim):
@@ -48,15 +52,22 @@ KICKS = {
     # potted: L3 moving up and forward, rotating
     "potted": ((IV + 3 * L3 + 1, 0.01), (IV + 3 * L3, 0.01), (IV + 3 * L3 + 2, 0.5)),
 }
+KICKS["seated-iap-tissue"] = KICKS["seated"]
+CASES = {
+    "seated": dict(boundary="seated"),
+    "potted": dict(boundary="potted"),
+    # the intra-abdominal pressure and the passive tissue's elastic part are conservative too
+    "seated-iap-tissue": dict(boundary="seated", muscles=True, iap=True),
+}
 
 
-def trace(model, dt, t_end=0.2, chunk=10):
+def trace(model, case, dt, t_end=0.2, chunk=10):
     sim = Simulation(model, dt)
     y = sim.state.y
-    for i, dv in KICKS[model.boundary]:
+    for i, dv in KICKS[case]:
         y[i] = dv
     from lumbar_fmu.integrator import prime
-    prime(y, sim.state.acc, sim.state.out, 0.0, *sim.model.arrays)
+    prime(y, sim.state.acc, sim.state.out, 0.0, *sim.model.kernel_args)
     e0 = energy(sim)
     n = int(round(t_end / dt / chunk))
     ain = np.zeros((chunk + 1, 2))
@@ -67,11 +78,12 @@ def trace(model, dt, t_end=0.2, chunk=10):
     return np.array(es), sim
 
 
-@pytest.mark.parametrize("boundary", ["seated", "potted"])
-def test_energy_conserved_without_damping(boundary):
-    model = undamped(build_model("M50", boundary))
+@pytest.mark.parametrize("case", list(CASES))
+def test_energy_conserved_without_damping(case):
+    model = conservative(build_model("M50", **CASES[case]))
+    boundary = model.boundary
     dt = 5e-5 if boundary == "seated" else 2e-5
-    es, sim = trace(model, dt)
+    es, sim = trace(model, case, dt)
     e_pert = es[0] - energy_at_rest(sim)
     q, m = static_equilibrium(sim.model)
     mm, k, _ = linearised(m, q)
@@ -79,11 +91,11 @@ def test_energy_conserved_without_damping(boundary):
     bound = (w_max * dt) ** 2 / 8.0 * max(e_pert, 1e-12)
     dev = np.max(np.abs(es - es[0]))
     assert e_pert > 0
-    print(f"{boundary}: E_pert {e_pert:.3g} J, max deviation {dev:.3g} J, bound {bound:.3g} J")
+    print(f"{case}: E_pert {e_pert:.3g} J, max deviation {dev:.3g} J, bound {bound:.3g} J")
     assert dev <= bound, (dev, bound, e_pert)
     # no drift: the last tenth sits as close to E0 as the fluctuation allows
     assert abs(np.mean(es[-len(es) // 10:]) - es[0]) <= bound
-    es2, _ = trace(model, dt / 2)
+    es2, _ = trace(model, case, dt / 2)
     dev2 = np.max(np.abs(es2 - es2[0]))
     print(f"  halved step: max deviation {dev2:.3g} J (ratio {dev / dev2:.2f})")
     assert dev2 < dev / 2.5  # second order: ~4x smaller
