@@ -14,7 +14,7 @@ import numpy as np
 from lumbar_fmu import constants as C
 from lumbar_fmu.core import Simulation
 from lumbar_fmu.experiments import sacral_acceleration
-from lumbar_fmu.model import build_model
+from lumbar_fmu.options import Occupant
 from lumbar_fmu.pulses import parse_pulse
 from lumbar_fmu.reference import integrate
 
@@ -37,8 +37,12 @@ def main() -> None:
     a = ap.parse_args()
     p = parse_pulse(PULSE)
     rows = []
-    for boundary in ("seated", "potted"):
-        sim = Simulation(build_model("M50", boundary))
+    cases = (("seated bare", "seated", Occupant("M50", "none", muscles=False, iap=False)),
+             ("seated full", "seated", Occupant("M50", "relaxed")),
+             ("potted bare", "potted", Occupant("M50", "none", muscles=False, iap=False)))
+    for label, boundary, occ in cases:
+        model = occ.model(boundary)
+        sim = Simulation(model)
         n = int(round(DURATION / sim.dt))
         t = np.arange(n + 1) * sim.dt
         ain = np.zeros((n + 1, 2))
@@ -56,17 +60,17 @@ def main() -> None:
 
         wall = best(once, a.repeat)
         t_ref = time.perf_counter()
-        integrate(build_model("M50", boundary), az, lambda tt: 0.0, DURATION, rtol=1e-9, atol=1e-11)
+        integrate(model, az, lambda tt: 0.0, DURATION, rtol=1e-9, atol=1e-11)
         ref = time.perf_counter() - t_ref
-        rows.append((boundary, sim.dt, n, wall, ref))
+        rows.append((label, sim.dt, n, wall, ref))
     print(f"pulse {PULSE}, {DURATION * 1e3:.0f} ms simulated, M50, one core, best of {a.repeat}")
-    print(f"{'model':>8} {'dt (us)':>8} {'steps':>7} {'us/step':>8} {'wall (ms)':>10} "
+    print(f"{'model':>12} {'dt (us)':>8} {'steps':>7} {'us/step':>8} {'wall (ms)':>10} "
           f"{'x real time':>12} {'scipy (s)':>10} {'speed-up':>9}")
     for b, dt, n, wall, ref in rows:
-        print(f"{b:>8} {dt * 1e6:8.0f} {n:7d} {wall / n * 1e6:8.3f} {wall * 1e3:10.3f} "
+        print(f"{b:>12} {dt * 1e6:8.0f} {n:7d} {wall / n * 1e6:8.3f} {wall * 1e3:10.3f} "
               f"{DURATION / wall:12.0f} {ref:10.2f} {ref / wall:9.0f}")
-    print(f"targets: seated >= 200x real time (200 ms in < 1 ms), >= 100x faster than scipy "
-          f"(default steps: {C.DEFAULT_DT})")
+    print(f"targets: seated bare >= 200x real time (200 ms in < 1 ms) and >= 100x faster than scipy; "
+          f"seated full (muscles + IAP) >= 50x (< 4 ms). Default steps: {C.DEFAULT_DT}")
 
 
 if __name__ == "__main__":

@@ -56,7 +56,7 @@ def main() -> None:
     fmu = Path(a.fmu) if a.fmu else build_lumbar_spine(tmp)
     pulse = "halfsine:10g:100ms"
     simulate_pulse(fmu, pulse, stop_time=0.01)  # warm the process
-    print(f"LumbarSpine.fmu, M50, pulse {pulse}, 300 ms simulated")
+    print(f"LumbarSpine.fmu (defaults: M50, relaxed, muscles and IAP on), pulse {pulse}, 300 ms simulated")
     t = time.perf_counter()
     simulate_pulse(fmu, pulse, stop_time=0.0, output_interval=1e-3)
     fixed = time.perf_counter() - t
@@ -87,9 +87,11 @@ def main() -> None:
     f.enterInitializationMode()
     f.exitInitializationMode()
     from lumbar_fmu.core import Simulation
-    from lumbar_fmu.model import build_model
+    from lumbar_fmu.options import Occupant
 
-    sim = Simulation(build_model("M50", "seated"))
+    sim = Simulation(Occupant("M50", "relaxed").model("seated"))  # the FMU's default occupant
+    sim.advance_hold(1e-3, 10.0, 0.0)
+    sim.advance_hold(1e-4, 10.0, 0.0)
     t = 0.0
     for h in (1e-3, 1e-4):
         n = int(0.3 / h)

@@ -27,11 +27,30 @@ def print_loads(peak: dict, risk: float, subject: str, extra: list[str]) -> None
         print(line)
 
 
+def parse_activation(a) -> object:
+    """The --activation state, or the custom values of --act GROUP=VALUE,..."""
+    if a.act is None:
+        return a.activation
+    from .layout import GROUPS
+
+    vals = {}
+    for item in a.act.split(","):
+        if "=" not in item:
+            raise ValueError(f"--act {a.act!r}: expected GROUP=VALUE pairs separated by commas, "
+                             f"groups {', '.join(GROUPS)}")
+        k, v = item.split("=", 1)
+        try:
+            vals[k.strip().upper()] = float(v)
+        except ValueError:
+            raise ValueError(f"--act: {v!r} is not a number") from None
+    return vals
+
+
 def cmd_run(a) -> int:
     from .simulate import run
 
-    r = run(a.pulse, subject=a.subject, activation=a.activation, duration=a.duration, dt=a.dt,
-            units=a.units, accelerometer_input=a.accelerometer_input)
+    r = run(a.pulse, subject=a.subject, activation=parse_activation(a), muscles=a.muscles, iap=a.iap,
+            duration=a.duration, dt=a.dt, units=a.units, accelerometer_input=a.accelerometer_input)
     if a.plot:
         r.plot(a.plot)
     j = r.to_json()
@@ -46,6 +65,11 @@ def cmd_run(a) -> int:
             f"DRIz: {r.driz:.2f} (about 5 % risk at {C.DRI_5PCT:g}; AEP-55 limit {C.DRI_AEP55_LIMIT:g})",
             f"lumbar load peak (L5/S1): {r.lumbar_load_peak:.0f} N, 14 CFR 25.562 limit "
             f"{C.FAA_LUMBAR_LIMIT:.0f} N: {'pass' if faa['pass'] else 'FAIL'}",
+            *([f"intra-abdominal pressure: {j['iap']['static_Pa']:.0f} Pa at rest, peak "
+               f"{j['iap']['peak_Pa']:.0f} Pa"] if a.iap else []),
+            *(["muscle tension peaks (N): " + ", ".join(f"{g} {v['peak_N']:.0f}"
+                                                           for g, v in j["muscles"].items())]
+              if a.muscles else []),
             *[f"warning: {w}" for w in j["warnings"]],
             *([f"plot: {a.plot}"] if a.plot else []),
         ])
@@ -55,7 +79,7 @@ def cmd_run(a) -> int:
 def cmd_experiment(a) -> int:
     from .experiments import sacral_displacement
 
-    r = sacral_displacement(a.case, peak_mm=a.peak_mm, subject=a.subject, activation=a.activation)
+    r = sacral_displacement(a.case, peak_mm=a.peak_mm, subject=a.subject, activation=parse_activation(a))
     if a.plot:
         from .plotting import plot_experiment
 
@@ -70,6 +94,24 @@ def cmd_experiment(a) -> int:
                     [f"strain energy at the T12/L1 peak: {r.energy_at_peak:.2f} J"]
                     + ([f"seed targets: {j['targets']}"] if j["targets"] else [])
                     + ([f"plot: {a.plot}"] if a.plot else []))
+    return 0
+
+
+def cmd_optimise(a) -> int:
+    from .activation import optimise
+
+    r = optimise(a.subject, a.state)
+    j = r.to_json()
+    if a.json:
+        print(json.dumps(j, indent=2))
+    else:
+        print(f"optimised {r.state} state, {r.subject} (standing, sacrum fixed, gravity, IAP baseline "
+              f"{r.baseline_iap:.0f} Pa): {j['message']}, {j['evaluations']} equilibria")
+        rows = [[g, f"{v:.4f}", f"{j['muscle_force_N'][g]:.0f}"] for g, v in j["activations"].items()]
+        print(_table(rows, ["group", "activation", "tension (N)"]))
+        print(f"T12/L1 compression {j['T12L1_compression_N']:.0f} N (limit 5237 N); torso CG AP "
+              f"displacement {j['torso_dx_mm']:.2f} mm (limit 3 mm); IAP {j['iap_Pa']:.0f} Pa "
+              f"({j['iap_change_Pa']:+.0f} Pa from the baseline)")
     return 0
 
 
@@ -106,6 +148,15 @@ def cmd_demo(a) -> int:
     return demo(a.out, as_json=a.json)
 
 
+def _activation_args(p, default="relaxed", none_help="none: no active muscle (passive tissue and IAP remain)"):
+    p.add_argument("--activation", default=default,
+                   choices=("none", "relaxed", "tensed", "relaxed-study", "tensed-study"),
+                   help=f"muscle activation state (default {default}); {none_help}; *-study: the "
+                        "seed's M50 states")
+    p.add_argument("--act", default=None, metavar="GROUP=A,...",
+                   help="custom activations per group in 0-1 (others 0), e.g. LUMULT=0.2,RECTABD=0.1")
+
+
 def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="lumbar-fmu", description="Lumbar spine occupant model for "
                                 "vertical impact: joint loads T11/T12-L5/S1 and injury risk.")
@@ -128,7 +179,11 @@ def parser() -> argparse.ArgumentParser:
                    help="halfsine:<g>g:<ms>ms, triangle:<g>g:<rise_ms>ms:<ms>ms, a named pulse "
                         "(lumbar-fmu pulses) or a CSV file time,az (default faa-25.562-b1)")
     r.add_argument("--subject", default="M50", choices=SUBJECT_NAMES)
-    r.add_argument("--activation", default="none", help="none (bare spine)")
+    _activation_args(r)
+    r.add_argument("--muscles", action=argparse.BooleanOptionalAction, default=True,
+                   help="active and passive musculature (default on; --no-muscles: the bare spine)")
+    r.add_argument("--iap", action=argparse.BooleanOptionalAction, default=True,
+                   help="intra-abdominal pressure (default on)")
     r.add_argument("--duration", type=float, default=None,
                    help="run length (s); default the pulse plus 150 ms")
     r.add_argument("--units", default="si", choices=("si", "g"), help="units of a CSV pulse")
@@ -144,10 +199,17 @@ def parser() -> argparse.ArgumentParser:
     e.add_argument("--case", default="subfailure", choices=("subfailure", "failure"))
     e.add_argument("--peak-mm", type=float, default=None, help="peak sacral displacement D (mm)")
     e.add_argument("--subject", default="M50", choices=SUBJECT_NAMES)
-    e.add_argument("--activation", default="none", help="none: the osteoligamentous spine")
+    _activation_args(e, default="none", none_help="none: the seed's osteoligamentous spine (no torso, "
+                     "muscles or IAP); other states add the musculature and the IAP")
     e.add_argument("--json", action="store_true")
     e.add_argument("--plot", metavar="FILE.png")
     e.set_defaults(func=cmd_experiment)
+
+    o = sub.add_parser("optimise-activation", help="optimise the relaxed or tensed muscle activations")
+    o.add_argument("--subject", default="M50", choices=SUBJECT_NAMES)
+    o.add_argument("--state", default="relaxed", choices=("relaxed", "tensed"))
+    o.add_argument("--json", action="store_true")
+    o.set_defaults(func=cmd_optimise)
 
     ps = sub.add_parser("pulses", help="list the named standard pulses")
     ps.add_argument("--json", action="store_true")

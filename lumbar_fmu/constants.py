@@ -319,7 +319,7 @@ FAA_LUMBAR_LIMIT = 6672.0
 #: explicit integrator (``timestep.py``: critical step of the linearised model at its stiffest
 #: tangents; M50/F50/F85 seated 116-138 us, potted 41-51 us), at about half of it and dividing 1 ms.
 #: Halving it changes peak joint forces by far less than 1 % (tests/test_convergence.py).
-DEFAULT_DT = {"seated": 5.0e-5, "potted": 2.0e-5}
+DEFAULT_DT = {"seated": 5.0e-5, "standing": 5.0e-5, "potted": 2.0e-5}
 #: Largest seat acceleration magnitude accepted (m/s^2): 500 g, beyond any survivable seat pulse
 #: (ejection seats and crash pulses stay under ~50 g; blast seat-pan peaks reach a few hundred g).
 MAX_SEAT_ACCELERATION = 500.0 * GRAVITY

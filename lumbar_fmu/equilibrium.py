@@ -97,7 +97,8 @@ def _newton(residual, x: np.ndarray, lim: np.ndarray, tol: float, max_iter: int,
 
 
 def static_equilibrium(model: Model, hold_posture: bool | None = None, tol: float = 1e-8,
-                       max_iter: int = 80) -> tuple[np.ndarray, Model]:
+                       max_iter: int = 80, baseline: bool = True,
+                       q_start: np.ndarray | None = None) -> tuple[np.ndarray, Model]:
     """Static equilibrium under gravity: positions (3 NB) and the model it holds for.
 
     ``hold_posture`` (default: on for the seated bare spine, off with the musculature, whose
@@ -105,27 +106,29 @@ def static_equilibrium(model: Model, hold_posture: bool | None = None, tol: floa
     rest angles instead (see the module docstring). With the intra-abdominal pressure on, the
     baseline is equilibrated first: with no active muscle, the reference volume V_ref is solved so
     that the pressure at rest equals the baseline (933 Pa), and the model returned carries that V_ref
-    for every activation. Raises ``EquilibriumError`` when the residual does not fall below ``tol``
-    (N) or when the tangent stiffness at the solution is not stable.
+    for every activation (``baseline=False`` skips that step for a model that carries it already).
+    ``q_start``: a starting guess (default: the reference posture). Raises ``EquilibriumError`` when
+    the residual does not fall below ``tol`` (N) or when the tangent stiffness at the solution is
+    not stable.
     """
     if hold_posture is None:
         hold_posture = len(model.cps) > 0 and not model.muscles
-    if model.iap[IP_ON] != 0.0:
+    if baseline and model.iap[IP_ON] != 0.0:
         baseline = model.with_targets(np.zeros(NG))
         _, base = _solve(baseline, hold_posture, tol, max_iter, free_vref=True)
         iap = model.iap.copy()
         iap[IP_VREF] = base.iap[IP_VREF]
         model = dataclasses.replace(model, iap=iap)
-    return _solve(model, hold_posture, tol, max_iter, free_vref=False)
+    return _solve(model, hold_posture, tol, max_iter, free_vref=False, q_start=q_start)
 
 
 def _solve(model: Model, hold_posture: bool, tol: float, max_iter: int,
-           free_vref: bool) -> tuple[np.ndarray, Model]:
-    q0 = model.q_ref.copy()
+           free_vref: bool, q_start: np.ndarray | None = None) -> tuple[np.ndarray, Model]:
+    q0 = model.q_ref.copy() if q_start is None else q_start.copy()
     free = np.flatnonzero(model.free > 0)
     if len(free) == 0 and not free_vref:
         return q0, model
-    if len(model.cps):
+    if len(model.cps) and q_start is None:
         # start with the occupant sunk evenly into the seat contact by its weight
         sink = model.total_mass * model.opt[OPT_G] / float(np.sum(model.cps[:, CP_KN]))
         q0[1::3] -= sink * model.free[1::3]

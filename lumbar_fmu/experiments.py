@@ -17,12 +17,12 @@ from .layout import (
     CONTRACT_JOINTS, J_T12L1, JOINT_NAMES, NJ, NOUT, OUT_DRIVER_Z, OUT_ENERGY, OUT_FX, OUT_FZ,
     OUT_MY, TR_ENERGY_AT_PEAK, TR_PEAK_FX, TR_PEAK_FZ, TR_PEAK_MY, TR_T_FZ,
 )
-from .model import JointParameters, build_model
+from .model import JointParameters
+from .options import Occupant
 from .risk import t12l1_risk
 from .subjects import get_subject
 
 CASES = ("subfailure", "failure")
-ACTIVATIONS = ("none",)
 
 
 def sacral_acceleration(t: np.ndarray, peak: float, duration: float = C.POTTED_PULSE_DURATION,
@@ -99,13 +99,13 @@ def sacral_displacement(case: str = "subfailure", peak_mm: float | None = None, 
     """Run the potted-spine sacral-displacement experiment.
 
     ``case``: ``subfailure`` (D = 3 mm) or ``failure`` (the calibrated D); ``peak_mm`` sets D
-    directly (mm, 0 < D <= 20). ``activation``: ``none`` (the osteoligamentous spine of the seed).
+    directly (mm, 0 < D <= 20). ``activation``: ``none`` is the seed's osteoligamentous spine (no
+    torso, muscles or IAP); any other state (relaxed, tensed, ...) adds the musculature and the IAP
+    (brief section 9: predictions, not calibrations), preloaded at static equilibrium first.
     """
     if case not in CASES:
         raise ValueError(f"unknown case {case!r}: accepted {', '.join(CASES)}")
-    if activation not in ACTIVATIONS:
-        raise ValueError(f"activation {activation!r} is not available for the potted spine yet: "
-                         f"accepted {', '.join(ACTIVATIONS)}")
+    bare = isinstance(activation, str) and activation.strip().lower() == "none"
     if peak_mm is None:
         d = C.POTTED_SUBFAILURE_D if case == "subfailure" else failure_d
     else:
@@ -116,7 +116,8 @@ def sacral_displacement(case: str = "subfailure", peak_mm: float | None = None, 
     if not (np.isfinite(duration) and C.POTTED_PULSE_DURATION <= duration <= 1.0):
         raise ValueError(f"duration {duration!r} s outside the accepted range 0.024-1 s")
     subj = get_subject(subject)
-    sim = Simulation(build_model(subj, "potted", joints=joints), dt)
+    occ = Occupant(subj.name, "none" if bare else activation, muscles=not bare, iap=not bare)
+    sim = Simulation(occ.model("potted", joints=joints), dt)
     n = int(round(duration / dt))
     t = np.arange(n + 1) * dt
     ain = np.zeros((n + 1, 2))
@@ -126,7 +127,7 @@ def sacral_displacement(case: str = "subfailure", peak_mm: float | None = None, 
     rec = np.vstack([sim.static_out, rec])
     tr = sim.track
     return ExperimentResult(
-        case=case, subject=subj.name, activation=activation, peak_displacement=d, time=t,
+        case=case, subject=subj.name, activation=occ.label, peak_displacement=d, time=t,
         displacement=rec[:, OUT_DRIVER_Z], fz=rec[:, OUT_FZ:OUT_FZ + NJ], fx=rec[:, OUT_FX:OUT_FX + NJ],
         my=rec[:, OUT_MY:OUT_MY + NJ], energy=rec[:, OUT_ENERGY],
         peak_fz=tr[TR_PEAK_FZ:TR_PEAK_FZ + NJ].copy(), t_fz=tr[TR_T_FZ:TR_T_FZ + NJ].copy(),

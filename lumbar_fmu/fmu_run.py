@@ -10,7 +10,7 @@ from .pulses import parse_pulse
 from .subjects import get_subject
 
 OUTPUTS = ([f"{j}.{k}" for j in CONTRACT_JOINTS for k in ("Fz", "Fx", "My")]
-           + ["T12L1.Fz_peak", "risk.T12L1", "DRIz", "lumbar_load_peak", "seat.Fz", "torso.az",
+           + ["T12L1.Fz_peak", "risk.T12L1", "DRIz", "lumbar_load_peak", "iap.p", "seat.Fz", "torso.az",
               "pelvis.az", "valid"])
 
 

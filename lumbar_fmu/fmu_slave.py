@@ -20,15 +20,16 @@ from . import constants as C
 from .core import CoreState, Simulation
 from .interface import MUSCLE_GROUPS, lumbar_spine_variables
 from .layout import (
+    GROUPS, OUT_IAP, OUT_MUSCLE,
     J_L5S1, J_T12L1, JOINT_NAMES, NJ, OUT_FX, OUT_FZ, OUT_MY, OUT_PELVIS_AZ, OUT_SEAT_FZ,
     OUT_TORSO_AZ, TR_DRI_XMAX, TR_MAX_COMPRESSION, TR_PEAK_FZ,
 )
-from .model import build_model
+from .options import Occupant
 from .risk import driz_from_peak
-from .subjects import SUBJECT_CODES, get_subject
+from .subjects import SUBJECT_CODES
 
 _CODES = {v: k for k, v in SUBJECT_CODES.items()}
-ACTIVATION_CODES = {0: "none"}  # 1 relaxed, 2 tensed, 3 custom: with the musculature
+ACTIVATION_CODES = {0: "none", 1: "relaxed", 2: "tensed", 3: "custom"}
 
 
 def _output_getters(core: "OccupantFmuCore") -> dict:
@@ -45,7 +46,9 @@ def _output_getters(core: "OccupantFmuCore") -> dict:
     g["risk.T12L1"] = core.risk
     g["DRIz"] = lambda: driz_from_peak(track[TR_DRI_XMAX])
     g["lumbar_load_peak"] = lambda: track[TR_PEAK_FZ + J_L5S1]
-    g["iap.p"] = lambda: 0.0
+    g["iap.p"] = lambda: out[OUT_IAP]
+    for i, grp in enumerate(GROUPS):
+        g[f"muscle.{grp}"] = (lambda i=i: out[OUT_MUSCLE + i])
     g["seat.Fz"] = lambda: out[OUT_SEAT_FZ]
     g["torso.az"] = lambda: out[OUT_TORSO_AZ]
     g["pelvis.az"] = lambda: out[OUT_PELVIS_AZ]
@@ -89,17 +92,15 @@ class OccupantFmuCore:
                 tuple(float(v[f"act.{g}"]) for g in MUSCLE_GROUPS))
 
     def _check_params(self) -> None:
-        subject, activation, muscles, iap, _, gravity, acts = self._params()
+        subject, activation, muscles, _, _, gravity, acts = self._params()
         if subject not in _CODES:
             raise FmuCallError(f"parameter subject = {subject} is not accepted: 1 (M50), 2 (F50), 3 (F85)")
         if activation not in ACTIVATION_CODES:
-            raise FmuCallError(
-                f"parameter activation = {activation} is not available in this version: accepted "
-                + ", ".join(f"{k} ({n})" for k, n in ACTIVATION_CODES.items())
-                + "; relaxed, tensed and custom states need the musculature")
-        if muscles or iap:
-            raise FmuCallError("parameters muscles and iap must be false in this version: the "
-                               "musculature and intra-abdominal pressure are not modelled yet")
+            raise FmuCallError(f"parameter activation = {activation} is not accepted: "
+                               + ", ".join(f"{k} ({n})" for k, n in ACTIVATION_CODES.items()))
+        if not muscles and activation != 0:
+            raise FmuCallError(f"parameter activation = {activation} ({ACTIVATION_CODES[activation]}) "
+                               "needs muscles = true; without the musculature only 0 (none) applies")
         if not (math.isfinite(gravity) and 0.0 <= gravity <= 30.0):
             raise FmuCallError(f"parameter gravity = {gravity!r} m/s2 outside the accepted range 0-30 m/s2")
         for g, a in zip(MUSCLE_GROUPS, acts):
@@ -111,8 +112,10 @@ class OccupantFmuCore:
         if p == self._built_for and self.sim is not None:
             self.sim.reset()
             return
-        subject, _, _, _, accel, gravity, _ = p
-        model = build_model(get_subject(subject), "seated", gravity=gravity, accelerometer_input=accel)
+        subject, activation, muscles, iap, accel, gravity, acts = p
+        state = ACTIVATION_CODES[activation] if activation != 3 else list(acts)
+        occ = Occupant(_CODES[subject], state, muscles=muscles, iap=iap)
+        model = occ.model("seated", gravity=gravity, accelerometer_input=accel)
         self.sim = Simulation(model)
         self._backup = self.sim.get_state()
         self._bind()
@@ -176,8 +179,11 @@ class OccupantFmuCore:
             self.mode = "error"
             raise
         self.mode = "step"
-        self._log(f"LumbarSpine ready: subject {self.sim.model.subject.name}, internal step "
-                  f"{self.sim.dt * 1e6:.0f} us, static T12/L1 {self.get('T12L1.Fz'):.1f} N", "info")
+        self._log(f"LumbarSpine ready: subject {self.sim.model.subject.name}, activation "
+                  f"{ACTIVATION_CODES[int(self.values['activation'])]}, muscles "
+                  f"{bool(self.values['muscles'])}, iap {bool(self.values['iap'])}, internal step "
+                  f"{self.sim.dt * 1e6:.0f} us, static T12/L1 {self.get('T12L1.Fz'):.1f} N, IAP "
+                  f"{self.get('iap.p'):.0f} Pa", "info")
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         if self.mode != "step":

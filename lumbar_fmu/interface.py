@@ -56,7 +56,7 @@ def lumbar_spine_variables() -> list[Variable]:
                  None, 1, 1, 3),
         Variable("activation", "Integer", "parameter", "fixed",
                  "muscle activation: 0 = no active muscle, 1 = relaxed, 2 = tensed, 3 = custom (act.*)",
-                 None, 0, 0, 3),
+                 None, 1, 0, 3),
     ]
     for g in MUSCLE_GROUPS:
         v.append(Variable(f"act.{g}", "Real", "parameter", "fixed",
@@ -64,8 +64,8 @@ def lumbar_spine_variables() -> list[Variable]:
                           0.0, 1.0))
     v += [
         Variable("muscles", "Boolean", "parameter", "fixed",
-                 "active and passive musculature on", None, False),
-        Variable("iap", "Boolean", "parameter", "fixed", "intra-abdominal pressure on", None, False),
+                 "active and passive musculature on (off: the bare osteoligamentous spine)", None, True),
+        Variable("iap", "Boolean", "parameter", "fixed", "intra-abdominal pressure on", None, True),
         Variable("accelerometer_input", "Boolean", "parameter", "fixed",
                  "inputs include gravity (+1 g at rest), as an accelerometer reads", None, False),
         Variable("gravity", "Real", "parameter", "fixed", "gravitational acceleration", "m/s2",
@@ -96,6 +96,11 @@ def lumbar_spine_variables() -> list[Variable]:
         Variable("torso.az", "Real", "output", "continuous", "upper torso vertical acceleration",
                  "m/s2"),
         Variable("pelvis.az", "Real", "output", "continuous", "pelvis vertical acceleration", "m/s2"),
+    ]
+    for g in MUSCLE_GROUPS:
+        v.append(Variable(f"muscle.{g}", "Real", "output", "continuous",
+                          f"tension of muscle group {g}, both sides (0 without muscles)", "N"))
+    v += [
         Variable("valid", "Boolean", "output", "discrete",
                  "true while every joint stays inside its law's valid compression range"),
     ]

@@ -244,12 +244,16 @@ def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated"
         bodies[SACRUM] = _composite([bodies[SACRUM], pelvis])
         torso = (C.TORSO_MASS * mr, torso_pos, C.TORSO_PITCH_INERTIA * mr * s * s)
         bodies[T11] = _composite([bodies[T11], torso])
+        bodies[ABDOMEN] = (C.ABDOMEN_MASS * mr, np.array([C.ABDOMEN_X, C.ABDOMEN_Z]) * s, 1.0)
+    if seated or standing or muscles:
+        # the paraspinal and psoas muscle mass rides on each lumbar vertebra (the potted spine of
+        # the seed is bare bone; with the musculature it carries its muscles)
+        mr = subject.mass
         for name in C.MUSCLE_MASS_LEVELS:
             b = BODY_NAMES.index(name)
             muscle = (C.MUSCLE_MASS_PER_LEVEL * mr, bone[name] + np.array([C.MUSCLE_MASS_X * s, 0.0]),
                       C.MUSCLE_MASS_PITCH_INERTIA * mr * s * s)
             bodies[b] = _composite([bodies[b], muscle])
-        bodies[ABDOMEN] = (C.ABDOMEN_MASS * mr, np.array([C.ABDOMEN_X, C.ABDOMEN_Z]) * s, 1.0)
     for b, (m, cg, inertia) in bodies.items():
         mass[3 * b:3 * b + 3] = (m, m, inertia)
         q_ref[3 * b:3 * b + 2] = cg

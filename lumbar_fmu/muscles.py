@@ -195,12 +195,15 @@ def strand_array(subject, body_cg: np.ndarray, scale: float, pcsa_sf: float = C.
     """
     groups = group_table()
     rows = read_table("muscle_strands")
+    wsum: dict[str, float] = {}
+    for r in rows:  # the group's PCSA is split by the weights, normalised against rounding
+        wsum[r["group"]] = wsum.get(r["group"], 0.0) + float(r["weight"])
     out = np.zeros((len(rows), NST))
     sigma = C.SIGMA_MAX * isostress_sf
     for k, r in enumerate(rows):
         g = groups[r["group"]]
         ratio = {"erector": subject.pcsa_erector, "rectus": subject.pcsa_rectus}[g["scaling"]]
-        pcsa = float(g["pcsa_cm2"]) * 1e-4 * ratio * pcsa_sf * float(r["weight"])
+        pcsa = float(g["pcsa_cm2"]) * 1e-4 * ratio * pcsa_sf * float(r["weight"]) / wsum[r["group"]]
         bo, bi = BODY_NAMES.index(r["origin_body"]), BODY_NAMES.index(r["insertion_body"])
         o = np.array([float(r["ox"]), float(r["oz"])]) * scale
         i = np.array([float(r["ix"]), float(r["iz"])]) * scale
@@ -231,7 +234,7 @@ def moment_arms(strands: np.ndarray, body_cg: np.ndarray, point: np.ndarray) -> 
     for s in strands:
         o = body_cg[int(s[ST_BO])] + s[[ST_OX, ST_OZ]]
         i = body_cg[int(s[ST_BI])] + s[[ST_IX, ST_IZ]]
-        if not (min(o[1], i[1]) < point[1] < max(o[1], i[1])):
+        if not (min(o[1], i[1]) <= point[1] <= max(o[1], i[1])):
             continue
         # moment of a unit pull on the upper end about the point, sign: extension positive
         upper, lower = (i, o) if i[1] > o[1] else (o, i)

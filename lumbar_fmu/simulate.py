@@ -15,16 +15,16 @@ import numpy as np
 from . import constants as C
 from .core import Simulation
 from .layout import (
-    CONTRACT_JOINTS, J_L5S1, J_T12L1, JOINT_NAMES, NJ, NOUT, OUT_FX, OUT_FZ, OUT_MY,
+    CONTRACT_JOINTS, GROUPS, J_L5S1, J_T12L1, JOINT_NAMES, NJ, NOUT, OUT_FX, OUT_FZ, OUT_IAP,
+    OUT_MUSCLE, OUT_MY,
     OUT_PELVIS_AZ, OUT_SEAT_FZ, OUT_TORSO_AZ, TR_DRI_XMAX, TR_MAX_COMPRESSION, TR_PEAK_FX,
     TR_PEAK_FZ, TR_PEAK_MY, TR_T_FZ,
 )
-from .model import build_model
+from .options import DEFAULT_ACTIVATION, Occupant
 from .pulses import Pulse, PulseError, parse_pulse
 from .risk import driz_from_peak, faa_lumbar, named_curves, t12l1_risk, weibull
 from .subjects import get_subject
 
-ACTIVATIONS = ("none",)
 #: Time a run lasts beyond the pulse, so that late peaks are caught (fmu-interface.md).
 TAIL = 0.150
 #: Most rows a run records (longer runs record every k-th step; peaks are tracked every step).
@@ -49,13 +49,6 @@ def check_input(az: np.ndarray, ax: np.ndarray, where: str = "seat input") -> No
                              f"{C.MAX_SEAT_ACCELERATION:.4g} m/s2 (500 g)")
 
 
-def check_activation(activation: str) -> str:
-    a = str(activation).strip().lower()
-    if a not in ACTIVATIONS:
-        raise ValueError(f"unknown activation {activation!r}: accepted {', '.join(ACTIVATIONS)}")
-    return a
-
-
 @dataclass
 class RunResult:
     """Histories and peaks of one seated run. SI units: s, N, N m, m/s^2."""
@@ -71,7 +64,18 @@ class RunResult:
     track: np.ndarray
     static: np.ndarray  # outputs at rest
     status: int
+    targets: np.ndarray = field(default_factory=lambda: np.zeros(11))
+    switches: tuple = (False, False)
     extra: dict = field(default_factory=dict)
+
+    def muscle(self, group: str) -> np.ndarray:
+        """History of the tension (N, both sides) of muscle group ``group`` (e.g. LUMULT)."""
+        return self.rec[:, OUT_MUSCLE + GROUPS.index(group)]
+
+    @property
+    def iap(self) -> np.ndarray:
+        """History of the intra-abdominal pressure (Pa)."""
+        return self.rec[:, OUT_IAP]
 
     def joint(self, name: str, load: str = "Fz") -> np.ndarray:
         """History of ``load`` (Fz, Fx or My) at joint ``name`` (e.g. T12L1)."""
@@ -133,6 +137,12 @@ class RunResult:
             "pelvis_az_peak": float(np.max(np.abs(self.rec[:, OUT_PELVIS_AZ]))),
             "max_joint_compression_mm": {n: float(self.max_compression[JOINT_NAMES.index(n)] * 1e3)
                                          for n in CONTRACT_JOINTS},
+            "muscles": {g: {"static_N": float(self.static[OUT_MUSCLE + i]),
+                            "peak_N": float(np.max(self.rec[:, OUT_MUSCLE + i])),
+                            "activation": float(self.targets[i])} for i, g in enumerate(GROUPS)},
+            "iap": {"static_Pa": float(self.static[OUT_IAP]), "peak_Pa": float(np.max(self.iap)),
+                    "min_Pa": float(np.min(self.iap))},
+            "switches": {"muscles": self.switches[0], "iap": self.switches[1]},
             "warnings": self.warnings(),
             **self.extra,
         }
@@ -154,24 +164,27 @@ class RunResult:
         plot_run(self, path)
 
 
-def run(pulse: "str | Pulse" = "faa-25.562-b1", subject="M50", activation: str = "none", *,
-        duration: float | None = None, dt: float | None = None, units: str = "si",
-        accelerometer_input: bool = False, gravity: float = C.GRAVITY) -> RunResult:
+def run(pulse: "str | Pulse" = "faa-25.562-b1", subject="M50", activation=DEFAULT_ACTIVATION, *,
+        muscles: bool = True, iap: bool = True, duration: float | None = None,
+        dt: float | None = None, units: str = "si", accelerometer_input: bool = False,
+        gravity: float = C.GRAVITY) -> RunResult:
     """Run the seated occupant with ``pulse`` as the seat-pan acceleration.
 
+    ``activation``: none, relaxed, tensed, relaxed-study, tensed-study, or 11 values in 0-1 (see
+    ``options.py``); ``muscles`` and ``iap`` switch the musculature and the intra-abdominal pressure.
     ``duration`` (s) defaults to the pulse plus 150 ms. ``dt`` is the internal step (default: the
     model's, ``constants.DEFAULT_DT``). With ``accelerometer_input`` the pulse includes gravity
     (+1 g at rest) and is converted to kinematic acceleration.
     """
     p = parse_pulse(pulse, units)
     subj = get_subject(subject)
-    act = check_activation(activation)
+    occ = Occupant(subj.name, activation, muscles, iap)
+    model = occ.model("seated", gravity=gravity, accelerometer_input=accelerometer_input)
     if duration is None:
         duration = p.duration + TAIL
     if not (np.isfinite(duration) and 0.0 < duration <= 60.0):
         raise ValueError(f"duration {duration!r} s outside the accepted range 0 < duration <= 60 s")
-    sim = Simulation(build_model(subj, "seated", gravity=gravity,
-                                 accelerometer_input=accelerometer_input), dt)
+    sim = Simulation(model, dt)
     n = max(1, int(np.ceil(duration / sim.dt - 1e-9)))
     t = np.arange(n + 1) * sim.dt
     ain = np.zeros((n + 1, 2))
@@ -183,8 +196,8 @@ def run(pulse: "str | Pulse" = "faa-25.562-b1", subject="M50", activation: str =
     status = sim.advance(ain, rec=rec, rec_stride=stride)
     rows = np.vstack([sim.static_out, rec])
     idx = np.concatenate([[0], np.arange(1, rec.shape[0] + 1) * stride])
-    return RunResult(subj.name, act, p, sim.dt, t[idx], ain[idx, 0], ain[idx, 1], rows, sim.track.copy(),
-                     sim.static_out.copy(), status)
+    return RunResult(subj.name, occ.label, p, sim.dt, t[idx], ain[idx, 0], ain[idx, 1], rows,
+                     sim.track.copy(), sim.static_out.copy(), status, model.targets, (muscles, iap))
 
 
 __all__ = ["run", "RunResult", "InputError", "PulseError", "check_input"]

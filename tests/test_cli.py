@@ -27,9 +27,36 @@ def test_run_json_contract(cli_env, tmp_path):
     assert 0.0 < j["risk"]["T12L1"] < 1.0
     for key in ("DRIz", "lumbar_load_peak", "subject", "activation"):
         assert key in j
-    assert j["subject"] == "F85" and j["activation"] == "none"
+    assert j["subject"] == "F85" and j["activation"] == "relaxed"  # the default state
+    assert set(j["muscles"]) == {"EXTOBL", "INTOBL", "RECTABD", "THMULT", "LUMULT", "LOPLU", "ILPLU",
+                                 "LOPTH", "ILPTH", "PSOAS", "QULUM"}
+    assert j["iap"]["static_Pa"] > 0 and j["iap"]["peak_Pa"] >= j["iap"]["static_Pa"]
     assert j["duration_s"] == pytest.approx(0.25, abs=1e-3)  # pulse + 150 ms
     assert png.stat().st_size > 10_000 and png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_run_switches_and_states(cli_env):
+    bare = json.loads(cli("run", "--pulse", "halfsine:8g:80ms", "--no-muscles", "--no-iap",
+                          "--activation", "none", "--json", env=cli_env).stdout)
+    assert bare["switches"] == {"muscles": False, "iap": False} and bare["iap"]["peak_Pa"] == 0.0
+    tensed = json.loads(cli("run", "--pulse", "halfsine:8g:80ms", "--activation", "tensed", "--json",
+                            env=cli_env).stdout)
+    assert tensed["static"]["T12L1"]["Fz"] > 1000.0  # co-contraction preloads the spine
+    custom = json.loads(cli("run", "--pulse", "halfsine:8g:80ms", "--act", "LUMULT=0.3", "--json",
+                            env=cli_env).stdout)
+    assert custom["activation"] == "custom" and custom["muscles"]["LUMULT"]["activation"] == 0.3
+    p = cli("run", "--act", "LUMULT=1.5", env=cli_env, check=False)
+    assert p.returncode == 2 and "0-1" in p.stderr
+    p = cli("run", "--no-muscles", "--activation", "tensed", env=cli_env, check=False)
+    assert p.returncode == 2 and "needs the musculature" in p.stderr
+
+
+def test_optimise_activation_json(cli_env):
+    j = json.loads(cli("optimise-activation", "--subject", "F85", "--state", "relaxed", "--json",
+                       env=cli_env).stdout)
+    assert j["constraints"]["met"] and set(j["activations"]) >= {"LUMULT", "RECTABD"}
+    for key in ("T12L1_compression_N", "torso_dx_mm", "iap_change_Pa"):
+        assert key in j
 
 
 def test_run_text_output(cli_env):
