@@ -153,12 +153,6 @@ class Simulation:
         self.state.t = t_end
         return status
 
-    def backup_into(self, other: CoreState) -> None:
-        """Copy the current state into ``other`` (preallocated; no allocation)."""
-        s = self.state
-        copy_state(other.y, other.track, other.acc, other.out, s.y, s.track, s.acc, s.out)
-        other.t = s.t
-
     def restore_from(self, other: CoreState) -> None:
         s = self.state
         copy_state(s.y, s.track, s.acc, s.out, other.y, other.track, other.acc, other.out)

@@ -117,7 +117,6 @@ class OccupantFmuCore:
         occ = Occupant(_CODES[subject], state, muscles=muscles, iap=iap)
         model = occ.model("seated", gravity=gravity, accelerometer_input=accel)
         self.sim = Simulation(model)
-        self._backup = self.sim.get_state()
         self._bind()
         self._built_for = p
         self._invalid_reported = False
@@ -207,12 +206,12 @@ class OccupantFmuCore:
             if abs(a) > lim:
                 raise FmuCallError(f"input {name} = {a:.4g} m/s2 (kinematic) is beyond the accepted "
                                    f"{lim:.4g} m/s2 (500 g)")
-        self.sim.backup_into(self._backup)
         status = self.sim.advance_hold(step_size, kz, ax)
         if status:
-            self.sim.restore_from(self._backup)
+            self.mode = "error"
             raise FmuCallError(f"the state stopped being finite {status} internal steps into the step "
-                               f"from t = {now:.6g} s; the FMU stays at that time")
+                               f"from t = {now:.6g} s; restore a saved FMU state (fmi2SetFMUstate) to "
+                               "go on from before it")
         if not self._invalid_reported and not self.valid():
             comp = self.sim.state.track[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ]
             j = int(np.argmax(comp))
