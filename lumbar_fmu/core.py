@@ -15,7 +15,7 @@ from . import constants as C
 from .equilibrium import rest_states, static_equilibrium
 from .integrator import advance, copy_state, max_compression, prime, track_update
 from .layout import (
-    IXS, TR_MIN_IAP, TR_PEAK_IAP,
+    ISEAT, IXS, NSEAT, TR_MIN_IAP, TR_PEAK_IAP,
     IQ, IV, NOUT, NQ, NSTATE, NTRACK, OPT_ACCEL_INPUT, OPT_G, TR_PEAK_FX, TR_PEAK_FZ, TR_PEAK_MY,
     TR_MAX_COMPRESSION, NJ,
 )
@@ -80,7 +80,8 @@ class Simulation:
         y = np.zeros(NSTATE)
         y[IQ:IQ + NQ] = self.q_static
         y[IV:IV + NQ] = 0.0
-        y[IXS:] = rest_states(self.model, self.q_static)
+        y[IXS:ISEAT] = rest_states(self.model, self.q_static)[:ISEAT - IXS]
+        y[ISEAT:ISEAT + NSEAT] = self.model.seat_state()
         acc = np.zeros(NQ)
         out = np.zeros(NOUT)
         prime(y, acc, out, 0.0, *self.model.kernel_args)

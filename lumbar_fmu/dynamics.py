@@ -17,13 +17,13 @@ import math
 
 from numba import njit
 
-from .muscles import apply_strands
-from .planar import FAST, cos_sin, rotate
-from .tissue import apply_tissue, column_length
+from seats.elements import bottomed, element_force
+from seats.parameters import SP_KIND, SP_MASS
 
 from .iap import apply_iap
 from .layout import (
-    IP_AREA, IP_DX, IP_DZ, IP_FX, IP_FZ, IP_KV, IP_ON, IP_PREF, IP_VREF, NG, NQ, OUT_MUSCLE,
+    IP_AREA, IP_DX, IP_DZ, IP_FX, IP_FZ, IP_KV, IP_ON, IP_PREF, IP_VREF, NG, NQ, OUT_BOTTOM,
+    OUT_EABS, OUT_MUSCLE, OUT_PAN_AZ, OUT_SEAT_ACC, OUT_SEAT_FEL, OUT_SEAT_S, OUT_SEAT_V, OUT_STROKE,
     TS_KINF, TS_L0,
     ABDOMEN, CP_CN, CP_CT, CP_KN, CP_KT, CP_RX, CP_RZ, CP_X0, CP_Z0, JG_CA, JG_SA, JG_RLO_X,
     JG_RLO_Z, JG_RUP_X, JG_RUP_Z, JL_CAX, JL_CB, JL_CS, JL_KB, JL_KB0, JL_KC, JL_KS, JL_KT,
@@ -32,6 +32,9 @@ from .layout import (
     OUT_PELVIS_AZ, OUT_SEAT_FZ, OUT_TORSO_AZ, SACRUM, T11, TI_BODY, TI_C, TI_D0X, TI_D0Z, TI_K,
     TI_RX, TI_RZ,
 )
+from .muscles import apply_strands
+from .planar import FAST, cos_sin, rotate
+from .tissue import apply_tissue, column_length
 
 
 @njit(cache=True, inline="always")
@@ -97,8 +100,8 @@ def joint_gap(q, jg, j, cl, sl, cu, su):
 
 
 @njit(cache=True, fastmath=FAST, error_model="numpy")
-def evaluate(q, v, drv, drv_acc, act, branch, mcache, recompute, mass, imass, jg, jl, ties, cps,
-             opt, strands, mus, tissue, iap, acc, out, work):
+def evaluate(q, v, drv, drv_acc, act, branch, mcache, recompute, seat_state, mass, imass, jg, jl,
+             ties, cps, opt, strands, mus, tissue, iap, seat, acc, out, work):
     """Accelerations ``acc`` (3 NB) and outputs ``out`` at positions ``q`` and velocities ``v``.
 
     ``drv`` = (z, vz, x, vx) of the driver: the seat pan (seated) or the sacrum's axial
@@ -108,8 +111,11 @@ def evaluate(q, v, drv, drv_acc, act, branch, mcache, recompute, mass, imass, jg
     else reused (the integrator's multirate). ``mass`` holds (m, m, I) per body;
     ``imass`` its inverse on free DOF and 0 on fixed or driven ones. ``work`` is a scratch buffer of
     NWORK values. ``strands``, ``mus``, ``tissue``, ``iap`` are all None for the bare spine (Numba
-    then compiles the kernel without the musculature's code), else arrays. One function body, the
-    helpers inlined: calls between Numba functions that pass arrays cost tens of ns each.
+    then compiles the kernel without the musculature's code), else arrays. ``seat``: None when the
+    driver is the seat pan itself (a rigid seat), else a seat's parameters (``seats.parameters``)
+    and the driver is the floor: the pan moves by ``seat_state`` = (s, v, ...) relative to it and its
+    relative acceleration goes to ``out[OUT_SEAT_ACC]``. One function body, the helpers inlined:
+    calls between Numba functions that pass arrays cost tens of ns each.
     """
     g = opt[OPT_G]
     potted = opt[OPT_MODE] == MODE_POTTED
@@ -180,6 +186,11 @@ def evaluate(q, v, drv, drv_acc, act, branch, mcache, recompute, mass, imass, jg
         acc[3 * b + 2] += rz * fx - rx * fz
 
     # seat contact (compression only; the fore-aft restraint is Coulomb-limited)
+    pan_z = drv[0]
+    pan_v = drv[1]
+    if seat is not None:
+        pan_z += seat_state[0]
+        pan_v += seat_state[1]
     seat_fz = 0.0
     if not potted:
         c = work[SACRUM]
@@ -189,11 +200,11 @@ def evaluate(q, v, drv, drv_acc, act, branch, mcache, recompute, mass, imass, jg
             rx, rz = rotate(cps[k, CP_RX], cps[k, CP_RZ], c, s)
             pz = q[3 * SACRUM + 1] + rz
             vpz = v[3 * SACRUM + 1] - w * rx
-            pen = cps[k, CP_Z0] + drv[0] - pz
+            pen = cps[k, CP_Z0] + pan_z - pz
             fn = 0.0
             ft = 0.0
             if pen > 0.0:
-                fn = cps[k, CP_KN] * pen + cps[k, CP_CN] * (drv[1] - vpz)
+                fn = cps[k, CP_KN] * pen + cps[k, CP_CN] * (pan_v - vpz)
                 if fn < 0.0:
                     fn = 0.0
                 px = q[3 * SACRUM] + rx
@@ -210,6 +221,24 @@ def evaluate(q, v, drv, drv_acc, act, branch, mcache, recompute, mass, imass, jg
             seat_fz += fn
     out[OUT_SEAT_FZ] = seat_fz
 
+    # the seat: its pan (mass m) on its element over the floor, loaded by the occupant's contact
+    if seat is not None:
+        f_el = element_force(seat, seat_state[0], seat_state[1], seat_state[2])
+        m_pan = seat[SP_MASS]
+        a_rel = 0.0
+        if int(seat[SP_KIND]) != 0:
+            a_rel = (f_el - seat_fz - m_pan * g) / m_pan - drv_acc
+        out[OUT_SEAT_ACC] = a_rel
+        out[OUT_SEAT_S] = seat_state[0]
+        out[OUT_SEAT_V] = seat_state[1]
+        out[OUT_PAN_AZ] = drv_acc + a_rel
+        out[OUT_SEAT_FEL] = f_el if int(seat[SP_KIND]) != 0 else seat_fz + m_pan * (g + drv_acc)
+        out[OUT_STROKE] = seat_state[2]
+        out[OUT_EABS] = seat_state[3]
+        out[OUT_BOTTOM] = bottomed(seat, seat_state[0])
+    else:
+        out[OUT_PAN_AZ] = drv_acc
+
     # muscles, passive trunk tissue, intra-abdominal pressure (outputs stay 0 in the bare model)
     if strands is not None:
         t_abd = 0.0
@@ -218,8 +247,8 @@ def evaluate(q, v, drv, drv_acc, act, branch, mcache, recompute, mass, imass, jg
                 apply_strands(q, v, work, strands, mus, act, mcache)
             for i in range(NQ):
                 acc[i] += mcache[i]
-            for g in range(NG):
-                out[OUT_MUSCLE + g] = mcache[NQ + g]
+            for gi in range(NG):
+                out[OUT_MUSCLE + gi] = mcache[NQ + gi]
             t_abd = mcache[NQ + NG]
         if tissue.shape[0] > 0:
             apply_tissue(q, work, tissue, branch, acc, out)
@@ -245,7 +274,7 @@ def evaluate(q, v, drv, drv_acc, act, branch, mcache, recompute, mass, imass, jg
 
 
 @njit(cache=True)
-def potential_energy(q, drv, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap):
+def potential_energy(q, drv, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat):
     """Elastic plus gravitational potential energy (J) at positions ``q``; for conservation checks.
 
     Valid while the seat contact is closed and its fore-aft restraint is below its Coulomb limit,

@@ -21,11 +21,13 @@ import numpy as np
 
 from .dynamics import evaluate
 from .layout import (
-    NMC, NPRONY, CP_KN, IACT, IP_AREA, IP_ON, IP_PREF, IP_VREF, IXS, JL_PHI0, NG, NJ, NOUT, NQ, NSTATE, NWORK, OPT_G, OUT_IAP, SACRUM,
+    ISEAT, NSEAT, NMC, NPRONY, CP_KN, IACT, IP_AREA, IP_ON, IP_PREF, IP_VREF, IXS, JL_PHI0, NG, NJ, NOUT, NQ, NSTATE, NWORK, OPT_G, OUT_IAP, SACRUM,
     ITIS_L,
 )
 from .model import Model
 from .tissue import column_length
+from seats.elements import static_displacement
+from seats.parameters import SP_MASS
 
 
 class EquilibriumError(RuntimeError):
@@ -34,8 +36,9 @@ class EquilibriumError(RuntimeError):
 
 def rest_states(model: Model, q: np.ndarray) -> np.ndarray:
     """The extra states (layout IXS...) at rest: activations at their targets, Prony branches
-    relaxed, the tissue columns' lengths at ``q``."""
+    relaxed, the tissue columns' lengths at ``q``, the seat at its static displacement."""
     xs = np.zeros(NSTATE - IXS)
+    xs[ISEAT - IXS:ISEAT - IXS + NSEAT] = model.seat_state()
     xs[IACT - IXS:IACT - IXS + NG] = model.targets
     for k in range(model.tissue.shape[0]):
         xs[ITIS_L - IXS + k] = column_length(q, model.tissue, k)
@@ -45,11 +48,11 @@ def rest_states(model: Model, q: np.ndarray) -> np.ndarray:
 def _forces(model: Model, q: np.ndarray, jl: np.ndarray, iap: np.ndarray) -> tuple:
     acc = np.zeros(NQ)
     out = np.zeros(NOUT)
-    mass, imass, jg, _, ties, cps, opt, strands, mus, tissue, iap0 = model.arrays
+    mass, imass, jg, _, ties, cps, opt, strands, mus, tissue, iap0, seat = model.arrays
     xs = rest_states(model, q)
     evaluate(q, np.zeros(NQ), np.zeros(4), 0.0, xs[:NG], xs[NG:NG + 2 * NPRONY], np.zeros(NMC), True,
-             mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, None if iap0 is None else iap, acc, out,
-             np.empty(NWORK))
+             model.seat_state(), mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue,
+             None if iap0 is None else iap, seat, acc, out, np.empty(NWORK))
     return acc * model.mass, out
 
 
@@ -113,9 +116,18 @@ def static_equilibrium(model: Model, hold_posture: bool | None = None, tol: floa
     """
     if hold_posture is None:
         hold_posture = len(model.cps) > 0 and not model.muscles
+    if model.seat is not None and q_start is None:
+        # the seat carries the occupant's weight and its own: the pan settles first, the occupant
+        # with it (gravity is uniform, so the occupant's equilibrium moves down with the pan)
+        load = (model.total_mass + model.seat[SP_MASS]) * model.opt[OPT_G]
+        s0 = static_displacement(model.seat, load)
+        model = dataclasses.replace(model, seat_s0=s0)
+        q_start = model.q_ref.copy()
+        sink = model.total_mass * model.opt[OPT_G] / float(np.sum(model.cps[:, CP_KN]))
+        q_start[1::3] += (s0 - sink) * model.free[1::3]
     if baseline and model.iap[IP_ON] != 0.0:
         baseline = model.with_targets(np.zeros(NG))
-        _, base = _solve(baseline, hold_posture, tol, max_iter, free_vref=True)
+        _, base = _solve(baseline, hold_posture, tol, max_iter, free_vref=True, q_start=q_start)
         iap = model.iap.copy()
         iap[IP_VREF] = base.iap[IP_VREF]
         model = dataclasses.replace(model, iap=iap)

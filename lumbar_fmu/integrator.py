@@ -28,13 +28,15 @@ from .constants import MUSCLE_UPDATE_EVERY
 from .dynamics import evaluate
 from .layout import (
     DRV_VX, DRV_VZ, DRV_X, DRV_Z, IACT, IDRI, IDRV, IMC, IQ, ISTEP, ITIS, ITIS_L, IV, J_T12L1,
-    MODE_POTTED, NMC,
+    MODE_POTTED, NMC, ISEAT, NSEAT, OUT_BOTTOM, OUT_SEAT_ACC, OUT_SEAT_FEL, SEAT_E, SEAT_P, SEAT_S,
+    SEAT_V, TR_BOTTOM, TR_SEAT_FEL, OUT_PAN_AZ,
     MP_TAU_ACT, MP_TAU_DEACT, MP_U, NG, NJ, NOUT, NPRONY, NQ, NWORK, OPT_MODE, OPT_SACRUM_Z0,
     OUT_COMPRESSION, OUT_DRI_X, OUT_ENERGY, OUT_FX, OUT_FZ, OUT_IAP, OUT_MY, SACRUM, TR_DRI_XMAX,
     TR_ENERGY, TR_ENERGY_AT_PEAK, TR_MAX_COMPRESSION, TR_MIN_IAP, TR_PEAK_FX, TR_PEAK_FZ,
     TR_PEAK_IAP, TR_PEAK_MY, TR_T_FZ,
 )
 from .tissue import prony_factors, update_tissue
+from seats.elements import stroke_update
 
 
 @njit(cache=True)
@@ -58,6 +60,11 @@ def track_update(track, out, t, energy, dri_x):
             track[TR_MAX_COMPRESSION + j] = c
     if dri_x > track[TR_DRI_XMAX]:
         track[TR_DRI_XMAX] = dri_x
+    f = out[OUT_SEAT_FEL]
+    if f > track[TR_SEAT_FEL]:
+        track[TR_SEAT_FEL] = f
+    if out[OUT_BOTTOM] > track[TR_BOTTOM]:
+        track[TR_BOTTOM] = out[OUT_BOTTOM]
     p = out[OUT_IAP]
     if p > track[TR_PEAK_IAP]:
         track[TR_PEAK_IAP] = p
@@ -108,19 +115,19 @@ def advance_first_order(q, act, branch, lengths, strands, mus, tissue, e_act, e_
 
 
 @njit(cache=True)
-def prime(y, acc, out, a_z, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap):
+def prime(y, acc, out, a_z, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat):
     """Fill ``acc`` and ``out`` at the state ``y``; call once before the first ``advance``."""
     place_driven(y, opt)
     evaluate(y[IQ:IQ + NQ], y[IV:IV + NQ], y[IDRV:IDRV + 4], a_z, y[IACT:IACT + NG],
-             y[ITIS:ITIS + 2 * NPRONY], y[IMC:IMC + NMC], True, mass, imass, jg, jl, ties, cps, opt,
-             strands, mus, tissue, iap, acc, out, np.empty(NWORK))
+             y[ITIS:ITIS + 2 * NPRONY], y[IMC:IMC + NMC], True, y[ISEAT:ISEAT + NSEAT], mass, imass,
+             jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, acc, out, np.empty(NWORK))
     y[ISTEP] = 0.0
     out[OUT_DRI_X] = y[IDRI]
 
 
 @njit(cache=True, error_model="numpy")
 def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, opt, strands, mus,
-            tissue, iap, dri_w, dri_z, rec, rec_stride):
+            tissue, iap, seat, dri_w, dri_z, rec, rec_stride):
     """Advance the state ``y`` by ``n`` steps of ``dt`` (s) from time ``t0`` (s).
 
     ``ain[k]`` = (az, ax): the kinematic driver acceleration (m/s^2) at ``t0 + k dt``, k = 0..n; a
@@ -129,6 +136,8 @@ def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, 
     are left at the exit state. Every ``rec_stride`` steps the outputs are copied into the next row
     of ``rec`` (nothing when ``rec`` has no rows). Returns 0, or the 1-based step at which the state
     stopped being finite. ``strands``, ``mus``, ``tissue``, ``iap``: all None (bare spine) or arrays.
+    ``seat``: None (the driver is the seat pan) or a seat's parameters (the driver is the floor and
+    the pan is integrated here with the occupant: the monolithic coupled solve).
     """
     two_zw = 2.0 * dri_z * dri_w
     w2 = dri_w * dri_w
@@ -142,6 +151,7 @@ def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, 
     branch = y[ITIS:ITIS + 2 * NPRONY]
     lengths = y[ITIS_L:ITIS_L + 2]
     mcache = y[IMC:IMC + NMC]
+    seat_state = y[ISEAT:ISEAT + NSEAT]
     vp = v.copy()
     work = np.empty(NWORK)
     held = ain.shape[0] == 1
@@ -160,6 +170,7 @@ def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, 
         a1z = ain[k1, 0]
         fz_old = out[OUT_FZ + J_T12L1]
         vz_old = y[DRV_VZ]
+        pan_old = out[OUT_PAN_AZ]
         # kick + drift of the bodies; vp is the velocity estimate the dampers see at the new step
         for i in range(NQ):
             vh = v[i] + h * acc[i]
@@ -173,13 +184,18 @@ def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, 
         y[DRV_X] += dt * y[DRV_VX]
         y[DRV_VZ] += h * a1z
         y[DRV_VX] += h * ain[k1, 1]
-        # DRIz oscillator: x'' + 2 zeta w x' + w^2 x = a_z, x = compression (m)
-        xa = a0z - two_zw * y[IDRI + 1] - w2 * y[IDRI]
-        y[IDRI + 1] += h * xa
-        y[IDRI] += dt * y[IDRI + 1]
-        xa = a1z - two_zw * (y[IDRI + 1] + h * xa) - w2 * y[IDRI]
-        y[IDRI + 1] += h * xa
         place_driven(y, opt)
+        # the seat pan relative to the floor: same kick-drift as the bodies; the absorber's stroke
+        a_seat = 0.0
+        v_seat_half = 0.0
+        if seat is not None:
+            a_seat = out[OUT_SEAT_ACC]
+            v_seat_half = y[SEAT_V] + h * a_seat
+            y[SEAT_S] += dt * v_seat_half
+            p_new, d_e = stroke_update(seat, y[SEAT_S], y[SEAT_P])
+            y[SEAT_P] = p_new
+            y[SEAT_E] += d_e
+            y[SEAT_V] = v_seat_half + h * a_seat  # the dampers' velocity estimate
         # first-order states: activations toward their targets, Prony branches of the tissue
         if strands is not None:
             advance_first_order(q, act, branch, lengths, strands, mus, tissue, e_act, e_deact, decay,
@@ -191,11 +207,21 @@ def advance(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, 
         recompute = y[ISTEP] >= MUSCLE_UPDATE_EVERY
         if recompute:
             y[ISTEP] = 0.0
-        evaluate(q, vp, drv, a1z, act, branch, mcache, recompute, mass, imass, jg, jl, ties, cps, opt,
-                 strands, mus, tissue, iap, acc, out, work)
+        evaluate(q, vp, drv, a1z, act, branch, mcache, recompute, seat_state, mass, imass, jg, jl, ties,
+                 cps, opt, strands, mus, tissue, iap, seat, acc, out, work)
         for i in range(NQ):
             if imass[i] != 0.0:
                 v[i] += h * acc[i]
+        if seat is not None:
+            y[SEAT_V] = v_seat_half + h * out[OUT_SEAT_ACC]
+        # DRIz oscillator driven by the seat-pan acceleration (the input itself without a seat):
+        # x'' + 2 zeta w x' + w^2 x = a_pan, x = compression (m)
+        pan_new = out[OUT_PAN_AZ]
+        xa = pan_old - two_zw * y[IDRI + 1] - w2 * y[IDRI]
+        y[IDRI + 1] += h * xa
+        y[IDRI] += dt * y[IDRI + 1]
+        xa = pan_new - two_zw * (y[IDRI + 1] + h * xa) - w2 * y[IDRI]
+        y[IDRI + 1] += h * xa
         t = t0 + (k + 1) * dt
         energy = track[TR_ENERGY] + h * (fz_old * vz_old + out[OUT_FZ + J_T12L1] * y[DRV_VZ])
         out[OUT_ENERGY] = energy

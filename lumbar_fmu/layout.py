@@ -88,7 +88,10 @@ ITIS_L = ITIS + 2 * NPRONY          # 2 column lengths at the last step (m)
 IMC = ITIS_L + 2                    # muscle cache: generalized forces (NQ), group tensions (NG),
 NMC = NQ + NG + 1                   #   abdominal-wall tension, from the last strand evaluation
 ISTEP = IMC + NMC                   # internal steps since the last strand evaluation
-NSTATE = ISTEP + 1
+ISEAT = ISTEP + 1                   # seat: pan displacement rel. floor (m, up), its rate, plastic
+NSEAT = 4                           #   stroke (m, down), absorbed energy (J)
+SEAT_S, SEAT_V, SEAT_P, SEAT_E = ISEAT, ISEAT + 1, ISEAT + 2, ISEAT + 3
+NSTATE = ISEAT + NSEAT
 IXS = IACT                          # the extra states the force kernel reads
 
 # Instantaneous outputs: joint loads (Fz, Fx, My for each joint, kernel order), then the rest
@@ -103,7 +106,10 @@ OUT_COMPRESSION = OUT_SEAT_FZ + 6  # NJ: joint compression (m)
 OUT_MUSCLE = OUT_COMPRESSION + NJ  # NG: group tension (N, both sides)
 OUT_IAP = OUT_MUSCLE + NG          # intra-abdominal pressure (Pa, gauge)
 OUT_TISSUE = OUT_IAP + 1           # 2: passive column tension (N)
-NOUT = OUT_TISSUE + 2
+OUT_SEAT = OUT_TISSUE + 2          # seat: pan displacement (m), pan rate (m/s), pan absolute
+(OUT_SEAT_S, OUT_SEAT_V, OUT_PAN_AZ, OUT_SEAT_FEL, OUT_STROKE, OUT_EABS, OUT_BOTTOM,
+ OUT_SEAT_ACC) = range(OUT_SEAT, OUT_SEAT + 8)  # acceleration, element force (N), stroke, energy, bottomed, rel. acc.
+NOUT = OUT_SEAT + 8
 
 # Running quantities since t = 0 (the FMU's peaks, risk, DRIz come from these)
 TR_PEAK_FZ = 0               # NJ: max compression
@@ -116,4 +122,6 @@ TR_ENERGY_AT_PEAK = TR_DRI_XMAX + 2
 TR_MAX_COMPRESSION = TR_DRI_XMAX + 3  # NJ: largest compression of each joint (m)
 TR_PEAK_IAP = TR_MAX_COMPRESSION + NJ
 TR_MIN_IAP = TR_PEAK_IAP + 1
-NTRACK = TR_MIN_IAP + 1
+TR_SEAT_FEL = TR_MIN_IAP + 1       # largest seat element force (N)
+TR_BOTTOM = TR_SEAT_FEL + 1        # 1 once the seat bottomed or reached an end stop
+NTRACK = TR_BOTTOM + 1

@@ -41,6 +41,7 @@ from .layout import IP_ON, MP_U, NG, NST, NTS, ST_ABD, ST_F0
 from .muscles import muscle_parameters, strand_array
 from .subjects import Subject, get_subject
 from .tissue import tissue_array
+from seats.parameters import check_kind, seat_parameters
 
 BOUNDARIES = ("seated", "potted", "standing")
 
@@ -97,6 +98,9 @@ class Model:
     q_ref: np.ndarray  # (3 NB,) reference positions
     bone_cg: np.ndarray  # (8, 2) vertebral bone CGs at reference (m)
     muscles: bool = False
+    seat: np.ndarray | None = None  # (NSP,) seat parameters, None: the driver is the seat pan
+    seat_kind: str = "rigid"
+    seat_s0: float = 0.0  # pan displacement at static equilibrium (m), set by equilibrium.py
 
     @property
     def full(self) -> bool:
@@ -111,8 +115,14 @@ class Model:
 
     @property
     def arrays(self) -> tuple:
-        """The kernel argument tuple (mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap)."""
-        return (self.mass, self.imass, self.jg, self.jl, self.ties, self.cps, self.opt) + self.extras
+        """The kernel argument tuple (mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap,
+        seat)."""
+        return ((self.mass, self.imass, self.jg, self.jl, self.ties, self.cps, self.opt) + self.extras
+                + (self.seat,))
+
+    def seat_state(self) -> np.ndarray:
+        """The seat states (layout SEAT_*) at static equilibrium."""
+        return np.array([self.seat_s0, 0.0, 0.0, 0.0])
 
     @property
     def kernel_args(self) -> tuple:
@@ -214,9 +224,12 @@ def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated"
                 gravity: float = C.GRAVITY, accelerometer_input: bool = False,
                 joints: JointParameters = JointParameters(), muscles: bool = False,
                 iap: bool = False, activation=None,
-                muscle_params: MuscleParameters = MuscleParameters()) -> Model:
+                muscle_params: MuscleParameters = MuscleParameters(), seat: str = "rigid",
+                seat_params: dict | None = None) -> Model:
     """Assemble the model arrays for ``subject`` under ``boundary`` (``seated``, ``potted`` or
-    ``standing``). ``activation``: the 11 target activations (0-1) when ``muscles`` is on."""
+    ``standing``). ``activation``: the 11 target activations (0-1) when ``muscles`` is on.
+    ``seat`` (seated only): the seat the occupant sits on (``seats``: rigid, cushion, stroking,
+    suspension) with ``seat_params`` overriding its parameters; the driver is then the floor."""
     subject = get_subject(subject)
     if boundary not in BOUNDARIES:
         raise ValueError(f"unknown boundary {boundary!r}: accepted {', '.join(BOUNDARIES)}")
@@ -316,8 +329,14 @@ def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated"
         # the bare spine's stand-in for muscle tone; with the musculature the muscles hold posture
         opt[OPT_POSTURE_K] = C.POSTURE_STIFFNESS
         opt[OPT_POSTURE_C] = C.POSTURE_DAMPING
+    kind = check_kind(seat)
+    if kind != "rigid" and not seated:
+        raise ValueError(f"a {kind} seat needs the seated boundary, not {boundary}")
+    seat_arr = seat_parameters(kind, **(seat_params or {}))  # validates the overrides
+    if kind == "rigid":
+        seat_arr = None  # the pan moves with the floor: the driver is the pan (the fast kernel)
     return Model(subject, boundary, mass, free, free / mass, jg, jl, ties, cps, opt, strands, mus,
-                 tissue, iap_arr, q_ref, bone_cg, muscles)
+                 tissue, iap_arr, q_ref, bone_cg, muscles, seat_arr, kind)
 
 
 def _abdominal_ties(mass: np.ndarray, q_ref: np.ndarray, s: float) -> np.ndarray:

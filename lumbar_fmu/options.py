@@ -46,8 +46,9 @@ class Occupant:
 
     def model(self, boundary: str = "seated", *, gravity: float = C.GRAVITY,
               accelerometer_input: bool = False, joints: JointParameters = JointParameters(),
-              muscle_params: MuscleParameters = MuscleParameters()) -> Model:
+              muscle_params: MuscleParameters = MuscleParameters(), seat: str = "rigid",
+              seat_params: dict | None = None) -> Model:
         return build_model(get_subject(self.subject), boundary, gravity=gravity,
                            accelerometer_input=accelerometer_input, joints=joints,
                            muscles=self.muscles, iap=self.iap, activation=self.targets(),
-                           muscle_params=muscle_params)
+                           muscle_params=muscle_params, seat=seat, seat_params=seat_params)

@@ -22,6 +22,8 @@ from .layout import (
 from .layout import IACT, ITIS, IXS, NMC, MP_TAU_ACT, MP_TAU_DEACT, NG, NPRONY, TS_BETA, TS_K
 from .model import Model
 from .tissue import column_rates
+from .layout import ISEAT, NSEAT, OUT_PAN_AZ, OUT_SEAT_ACC, SEAT_E, SEAT_P, SEAT_S, SEAT_V
+from seats.parameters import SP_K, SP_KIND, SP_LIMIT, STROKING
 
 
 @dataclass
@@ -56,6 +58,7 @@ def integrate(model: Model, az, ax, duration: float, rtol: float = 1e-10, atol: 
     ncol = model.tissue.shape[0]
     rates = np.zeros(max(ncol, 1))
     mcache = np.zeros(NMC)
+    seat = model.seat
 
     def loads(t, y):
         q = y[IQ:IQ + NQ].copy()
@@ -65,7 +68,7 @@ def integrate(model: Model, az, ax, duration: float, rtol: float = 1e-10, atol: 
             v[3 * SACRUM + 1] = y[DRV_VZ]
         a_z = float(az(t))
         evaluate(q, v, y[IDRV:IDRV + 4], a_z, y[IACT:IACT + NG], y[ITIS:ITIS + 2 * NPRONY], mcache, True,
-                 *arrays,
+                 y[ISEAT:ISEAT + NSEAT], *arrays,
                  acc, out, work)
         return q, v, a_z
 
@@ -79,7 +82,7 @@ def integrate(model: Model, az, ax, duration: float, rtol: float = 1e-10, atol: 
         dy[IDRV + 2] = y[IDRV + 3]
         dy[IDRV + 3] = float(ax(t))
         dy[IDRI] = y[IDRI + 1]
-        dy[IDRI + 1] = a_z - 2 * zeta * w * y[IDRI + 1] - w * w * y[IDRI]
+        dy[IDRI + 1] = out[OUT_PAN_AZ] - 2 * zeta * w * y[IDRI + 1] - w * w * y[IDRI]
         # activations toward their targets, Prony branches of the passive tissue
         act = y[IACT:IACT + NG]
         tau = np.where(targets > act, mus[MP_TAU_ACT], mus[MP_TAU_DEACT])
@@ -90,6 +93,14 @@ def integrate(model: Model, az, ax, duration: float, rtol: float = 1e-10, atol: 
                 f = y[ITIS + NPRONY * k:ITIS + NPRONY * (k + 1)]
                 dy[ITIS + NPRONY * k:ITIS + NPRONY * (k + 1)] = (
                     model.tissue[k, TS_K:TS_K + NPRONY] * rates[k] - model.tissue[k, TS_BETA:TS_BETA + NPRONY] * f)
+        if seat is not None:
+            dy[SEAT_S] = y[SEAT_V]
+            dy[SEAT_V] = out[OUT_SEAT_ACC]
+            # rate form of the absorber's return mapping: it strokes while at its limit load
+            if seat[SP_KIND] == STROKING and -y[SEAT_V] > 0.0 and \
+                    seat[SP_K] * (-y[SEAT_S] - y[SEAT_P]) >= seat[SP_LIMIT] * (1.0 - 1e-9):
+                dy[SEAT_P] = -y[SEAT_V]
+                dy[SEAT_E] = seat[SP_LIMIT] * -y[SEAT_V]
         dy[NSTATE] = out[OUT_FZ + J_T12L1] * y[DRV_VZ]  # strain energy of T12/L1
         return dy
 

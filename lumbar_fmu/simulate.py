@@ -15,8 +15,8 @@ import numpy as np
 from . import constants as C
 from .core import Simulation
 from .layout import (
-    CONTRACT_JOINTS, GROUPS, J_L5S1, J_T12L1, JOINT_NAMES, NJ, NOUT, OUT_FX, OUT_FZ, OUT_IAP,
-    OUT_MUSCLE, OUT_MY,
+    CONTRACT_JOINTS, GROUPS, J_L5S1, J_T12L1, JOINT_NAMES, NJ, NOUT, OUT_EABS, OUT_FX, OUT_FZ,
+    OUT_IAP, OUT_MUSCLE, OUT_MY, OUT_PAN_AZ, OUT_SEAT_S, OUT_STROKE, TR_BOTTOM, TR_SEAT_FEL,
     OUT_PELVIS_AZ, OUT_SEAT_FZ, OUT_TORSO_AZ, TR_DRI_XMAX, TR_MAX_COMPRESSION, TR_PEAK_FX,
     TR_PEAK_FZ, TR_PEAK_MY, TR_T_FZ,
 )
@@ -66,6 +66,7 @@ class RunResult:
     status: int
     targets: np.ndarray = field(default_factory=lambda: np.zeros(11))
     switches: tuple = (False, False)
+    seat: str = "rigid"
     extra: dict = field(default_factory=dict)
 
     def muscle(self, group: str) -> np.ndarray:
@@ -143,9 +144,22 @@ class RunResult:
             "iap": {"static_Pa": float(self.static[OUT_IAP]), "peak_Pa": float(np.max(self.iap)),
                     "min_Pa": float(np.min(self.iap))},
             "switches": {"muscles": self.switches[0], "iap": self.switches[1]},
+            "seat": self.seat_summary(),
             "warnings": self.warnings(),
             **self.extra,
         }
+
+    def seat_summary(self) -> dict:
+        """The seat's response: stroke used, energy absorbed, peak element force, bottoming."""
+        r = self.rec
+        out = {"name": self.seat, "pan_az_peak_mps2": float(np.max(np.abs(r[:, OUT_PAN_AZ])))}
+        if self.seat != "rigid":
+            out.update({"stroke_used_m": float(np.max(r[:, OUT_STROKE])),
+                        "energy_absorbed_J": float(np.max(r[:, OUT_EABS])),
+                        "max_compression_m": float(max(0.0, -np.min(r[:, OUT_SEAT_S]))),
+                        "peak_seat_force_N": float(self.track[TR_SEAT_FEL]),
+                        "bottomed": bool(self.track[TR_BOTTOM] > 0.5)})
+        return out
 
     def warnings(self) -> list[str]:
         w = []
@@ -156,6 +170,8 @@ class RunResult:
                          f"({C.MAX_JOINT_COMPRESSION * 1e3:.0f} mm): results past that are extrapolated")
         if self.status:
             w.append(f"the integration stopped being finite at step {self.status}")
+        if self.seat != "rigid" and self.track[TR_BOTTOM] > 0.5:
+            w.append(f"the {self.seat} seat bottomed out or reached an end stop")
         return w
 
     def plot(self, path) -> None:
@@ -165,10 +181,13 @@ class RunResult:
 
 
 def run(pulse: "str | Pulse" = "faa-25.562-b1", subject="M50", activation=DEFAULT_ACTIVATION, *,
-        muscles: bool = True, iap: bool = True, duration: float | None = None,
-        dt: float | None = None, units: str = "si", accelerometer_input: bool = False,
-        gravity: float = C.GRAVITY) -> RunResult:
-    """Run the seated occupant with ``pulse`` as the seat-pan acceleration.
+        muscles: bool = True, iap: bool = True, seat: str = "rigid", seat_params: dict | None = None,
+        duration: float | None = None, dt: float | None = None, units: str = "si",
+        accelerometer_input: bool = False, gravity: float = C.GRAVITY) -> RunResult:
+    """Run the seated occupant with ``pulse`` as the seat-pan acceleration, or, with a ``seat``
+    other than rigid (cushion, stroking, suspension; ``seat_params`` override its parameters), as
+    the floor acceleration under that seat: seat and occupant then exchange force and motion inside
+    one integrator (the monolithic coupled solve).
 
     ``activation``: none, relaxed, tensed, relaxed-study, tensed-study, or 11 values in 0-1 (see
     ``options.py``); ``muscles`` and ``iap`` switch the musculature and the intra-abdominal pressure.
@@ -179,7 +198,8 @@ def run(pulse: "str | Pulse" = "faa-25.562-b1", subject="M50", activation=DEFAUL
     p = parse_pulse(pulse, units)
     subj = get_subject(subject)
     occ = Occupant(subj.name, activation, muscles, iap)
-    model = occ.model("seated", gravity=gravity, accelerometer_input=accelerometer_input)
+    model = occ.model("seated", gravity=gravity, accelerometer_input=accelerometer_input, seat=seat,
+                      seat_params=seat_params)
     if duration is None:
         duration = p.duration + TAIL
     if not (np.isfinite(duration) and 0.0 < duration <= 60.0):
@@ -197,7 +217,8 @@ def run(pulse: "str | Pulse" = "faa-25.562-b1", subject="M50", activation=DEFAUL
     rows = np.vstack([sim.static_out, rec])
     idx = np.concatenate([[0], np.arange(1, rec.shape[0] + 1) * stride])
     return RunResult(subj.name, occ.label, p, sim.dt, t[idx], ain[idx, 0], ain[idx, 1], rows,
-                     sim.track.copy(), sim.static_out.copy(), status, model.targets, (muscles, iap))
+                     sim.track.copy(), sim.static_out.copy(), status, model.targets, (muscles, iap),
+                     seat=model.seat_kind)
 
 
 __all__ = ["run", "RunResult", "InputError", "PulseError", "check_input"]

@@ -46,7 +46,7 @@ def linearised(model: Model, q: np.ndarray, h: float = 1e-8) -> tuple[np.ndarray
     def force(qq, vv):
         acc = np.zeros(NQ)
         evaluate(qq, vv, np.zeros(4), 0.0, xs[:NG], xs[NG:NG + 2 * NPRONY], np.zeros(NMC), True,
-                 *model.arrays, acc,
+                 model.seat_state(), *model.arrays, acc,
                  np.zeros(NOUT), np.empty(NWORK))
         return (acc * model.mass)[idx]
 

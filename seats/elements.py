@@ -1,0 +1,98 @@
+"""Seat element kernels (Numba, scalar and flat arrays): the force between floor and pan.
+
+Sign conventions: ``s`` is the pan's displacement relative to the floor (m, up positive; the seat
+compresses when s < 0), ``v`` its rate; the element force is the upward force on the pan (N).
+``p`` is the stroking seat's plastic stroke (m, down positive, never decreasing).
+"""
+from __future__ import annotations
+
+from numba import njit
+
+from .parameters import (
+    CUSHION, SP_AREA, SP_C, SP_E, SP_EPSB, SP_EPSD, SP_K, SP_KB, SP_KIND, SP_LIMIT, SP_LOWER, SP_NEXP,
+    SP_STOP_C, SP_STOP_K, SP_STROKE, SP_THICK, SP_UPPER, STROKING, SUSPENSION,
+)
+
+
+@njit(cache=True, inline="always")
+def foam_stress(eps, e, eps_d, n):
+    """Compressive stress (Pa) of the cushion foam at strain ``eps`` (compression positive):
+    linear in tension, E eps (1 + (eps/eps_d)^n) in compression (stiffening toward densification)."""
+    if eps <= 0.0:
+        return e * eps
+    return e * eps * (1.0 + (eps / eps_d) ** n)
+
+
+@njit(cache=True, inline="always")
+def element_force(sp, s, v, p):
+    """Upward force (N) of the seat element on the pan; 0 for the rigid seat."""
+    kind = int(sp[SP_KIND])
+    if kind == CUSHION:
+        h = sp[SP_THICK]
+        x = -s
+        eps_b = sp[SP_EPSB]
+        eps = x / h
+        if eps < eps_b:
+            f = sp[SP_AREA] * foam_stress(eps, sp[SP_E], sp[SP_EPSD], sp[SP_NEXP])
+        else:
+            # fully densified: the occupant bears on the pan through the bottomed foam (finite)
+            f = (sp[SP_AREA] * foam_stress(eps_b, sp[SP_E], sp[SP_EPSD], sp[SP_NEXP])
+                 + sp[SP_KB] * (x - eps_b * h))
+        return f - sp[SP_C] * v
+    if kind == STROKING:
+        delta = -s
+        f = sp[SP_K] * (delta - p)
+        if f > sp[SP_LIMIT]:
+            f = sp[SP_LIMIT]
+        if delta > sp[SP_STROKE]:
+            f += sp[SP_STOP_K] * (delta - sp[SP_STROKE]) - sp[SP_STOP_C] * v
+        return f
+    if kind == SUSPENSION:
+        f = -sp[SP_K] * s - sp[SP_C] * v
+        if s < sp[SP_LOWER]:
+            f += sp[SP_STOP_K] * (sp[SP_LOWER] - s) - sp[SP_STOP_C] * v
+        elif s > sp[SP_UPPER]:
+            f -= sp[SP_STOP_K] * (s - sp[SP_UPPER]) + sp[SP_STOP_C] * v
+        return f
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def stroke_update(sp, s, p):
+    """Return mapping of the stroking seat's absorber after a step to displacement ``s``: the new
+    plastic stroke and the energy absorbed over the step (J): limit load times the stroke added."""
+    if int(sp[SP_KIND]) != STROKING:
+        return p, 0.0
+    delta = -s
+    if sp[SP_K] * (delta - p) > sp[SP_LIMIT]:
+        p_new = delta - sp[SP_LIMIT] / sp[SP_K]
+        if p_new > p:
+            return p_new, sp[SP_LIMIT] * (p_new - p)
+    return p, 0.0
+
+
+@njit(cache=True, inline="always")
+def bottomed(sp, s):
+    """1.0 when the seat is at an end stop or bottomed out, else 0.0."""
+    kind = int(sp[SP_KIND])
+    if kind == CUSHION:
+        return 1.0 if -s >= sp[SP_EPSB] * sp[SP_THICK] else 0.0
+    if kind == STROKING:
+        return 1.0 if -s > sp[SP_STROKE] else 0.0
+    if kind == SUSPENSION:
+        return 1.0 if (s < sp[SP_LOWER] or s > sp[SP_UPPER]) else 0.0
+    return 0.0
+
+
+def static_displacement(sp, load: float) -> float:
+    """Pan displacement (m) at which the element carries ``load`` (N, down) at rest."""
+    from scipy.optimize import brentq
+
+    kind = int(sp[SP_KIND])
+    if kind == 0 or load == 0.0:
+        return 0.0
+    if kind == STROKING and load >= sp[SP_LIMIT]:
+        raise ValueError(f"the stroking seat's limit load {sp[SP_LIMIT]:.0f} N is below the static load "
+                         f"{load:.0f} N: it would stroke at rest")
+    lo = -1.0
+    return float(brentq(lambda s: element_force(sp, s, 0.0, 0.0) - load, lo, 0.0, xtol=1e-14))
