@@ -24,15 +24,23 @@ class BuildError(RuntimeError):
     """The FMU could not be built or does not validate."""
 
 
-def _stage_package(dest: Path) -> Path:
+def _stage_packages(dest: Path) -> list[Path]:
+    """Copy lumbar_fmu and seats (and the import bootstrap) into ``dest`` for the FMU's resources."""
     import lumbar_fmu
+    import seats
 
-    src = Path(lumbar_fmu.__file__).resolve().parent
-    pkg = dest / "lumbar_fmu"
-    shutil.copytree(src, pkg, ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "*.nbi", "*.nbc",
-                                                             "_build"))
-    (pkg / "VERSION").write_text(lumbar_fmu.__version__ + "\n", encoding="utf-8")
-    return pkg
+    ignore = shutil.ignore_patterns("__pycache__", "*.pyc", "*.nbi", "*.nbc", "_build")
+    staged = []
+    for mod in (lumbar_fmu, seats):
+        src = Path(mod.__file__).resolve().parent
+        pkg = dest / src.name
+        shutil.copytree(src, pkg, ignore=ignore)
+        staged.append(pkg)
+    (dest / "lumbar_fmu" / "VERSION").write_text(lumbar_fmu.__version__ + "\n", encoding="utf-8")
+    boot = dest / "lumbar_fmu_bootstrap.py"
+    shutil.copy2(HERE / "fmu_bootstrap.py", boot)
+    staged.append(boot)
+    return staged
 
 
 def finish_model_description(fmu: Path, variables, generation_tool: str,
@@ -43,25 +51,11 @@ def finish_model_description(fmu: Path, variables, generation_tool: str,
     UnitDefinitions, a unit on every Real, descriptions, min/max, ModelStructure/InitialUnknowns, a
     DefaultExperiment and the generation tool.
     """
-    from lumbar_fmu.interface import UNITS
-
-    with zipfile.ZipFile(fmu) as z:
-        entries = {n: z.read(n) for n in z.namelist()}
-    root = ET.fromstring(entries["modelDescription.xml"])
+    entries, root = _read_model_description(fmu)
     root.set("generationTool", generation_tool)
     table = {v.name: v for v in variables}
 
-    # UnitDefinitions right after CoSimulation (FMI 2.0 element order)
-    for old in root.findall("UnitDefinitions"):
-        root.remove(old)
-    units = ET.Element("UnitDefinitions")
-    used = sorted({v.unit for v in variables if v.type == "Real"})
-    for name in used:
-        u = ET.SubElement(units, "Unit", {"name": name})
-        ET.SubElement(u, "BaseUnit", {k: str(e) for k, e in UNITS[name].items()})
-    children = list(root)
-    cs = root.find("CoSimulation")
-    root.insert(children.index(cs) + 1, units)
+    _unit_definitions(root, {v.unit for v in variables if v.type == "Real"})
 
     mv = root.find("ModelVariables")
     outputs = []
@@ -98,6 +92,16 @@ def finish_model_description(fmu: Path, variables, generation_tool: str,
     children = list(root)
     root.insert(children.index(mv), de)
 
+    _write_model_description(fmu, entries, root)
+
+
+def _read_model_description(fmu: Path):
+    with zipfile.ZipFile(fmu) as z:
+        entries = {n: z.read(n) for n in z.namelist()}
+    return entries, ET.fromstring(entries["modelDescription.xml"])
+
+
+def _write_model_description(fmu: Path, entries: dict, root) -> None:
     xml = parseString(ET.tostring(root, "utf-8")).toprettyxml(indent="  ", encoding="UTF-8")
     entries["modelDescription.xml"] = xml
     tmp = fmu.with_suffix(".tmp")
@@ -105,6 +109,21 @@ def finish_model_description(fmu: Path, variables, generation_tool: str,
         for name, data in entries.items():
             z.writestr(name, data)
     tmp.replace(fmu)
+
+
+def _unit_definitions(root, used) -> None:
+    """(Re)write UnitDefinitions for the unit names ``used``, right after CoSimulation (FMI 2.0
+    element order)."""
+    from lumbar_fmu.interface import UNITS
+
+    for old in root.findall("UnitDefinitions"):
+        root.remove(old)
+    units = ET.Element("UnitDefinitions")
+    for name in sorted(used):
+        u = ET.SubElement(units, "Unit", {"name": name})
+        ET.SubElement(u, "BaseUnit", {k: str(e) for k, e in UNITS[name].items()})
+    children = list(root)
+    root.insert(children.index(root.find("CoSimulation")) + 1, units)
 
 
 def validate(fmu: Path) -> list[str]:
@@ -128,10 +147,9 @@ def build_fmu(script: Path, out_dir: Path, variables, default_experiment: dict,
         tmp = Path(tmp)
         staged_script = tmp / script.name
         shutil.copy2(script, staged_script)
-        pkg = _stage_package(tmp)
         req = tmp / "requirements.txt"
         req.write_text("\n".join(RUNTIME_REQUIREMENTS) + "\n", encoding="utf-8")
-        files = [pkg, req]
+        files = _stage_packages(tmp) + [req]
         for name, text in (extra_files or {}).items():
             p = tmp / name
             p.write_text(text, encoding="utf-8")
@@ -156,6 +174,157 @@ def build_lumbar_spine(out_dir) -> Path:
                      {"startTime": 0.0, "stopTime": 0.3, "stepSize": 0.001})
 
 
+#: entry script of a seat FMU, one per seat kind (unique module and class names: two FMUs whose
+#: entry scripts share a module name cannot load in one process). Thin on purpose: see
+#: lumbar_spine_fmu.py.
+SEAT_ENTRY = '''"""FMU entry script of {model}.fmu: the {kind} seat (seats.parameters), floor acceleration and
+occupant force in, seat-pan motion out (pythonfmu 0.7, FMI 2.0 co-simulation). Written by
+build/fmu_build.py."""
+from lumbar_fmu_bootstrap import import_packages, pin_globals
+
+pin_globals(globals())  # pythonfmu 0.7 over-releases this dict: see lumbar_fmu_bootstrap
+_pkg, _SOURCE = import_packages(__file__)
+
+from lumbar_fmu.pythonfmu_slave import GuardedSlave  # noqa: E402
+from seats.fmu_slave import SeatFmuCore  # noqa: E402
+
+
+class {model}(GuardedSlave):
+    description = "{kind} seat: floor acceleration and occupant force in, seat-pan motion out"
+    core_class = SeatFmuCore
+
+    @classmethod
+    def make_core(cls, log):
+        return SeatFmuCore("{kind}", log)
+'''
+
+
+def build_seat(kind: str, out_dir) -> Path:
+    """Write the seat FMU of ``kind`` (``seats.interface.MODEL_IDENTIFIERS``) into ``out_dir``."""
+    from seats.interface import MODEL_IDENTIFIERS, seat_variables
+
+    with tempfile.TemporaryDirectory(prefix="lumbar_fmu_seat_") as tmp:
+        script = Path(tmp) / f"seat_{kind}_fmu.py"
+        script.write_text(SEAT_ENTRY.format(model=MODEL_IDENTIFIERS[kind], kind=kind), encoding="utf-8")
+        return build_fmu(script, Path(out_dir), seat_variables(kind),
+                         {"startTime": 0.0, "stopTime": 0.3, "stepSize": 1e-4})
+
+
 def build_all(out_dir) -> list[Path]:
-    """Every FMU of the project."""
-    return [build_lumbar_spine(out_dir)]
+    """Every FMU of the project: LumbarSpine.fmu, the seat FMUs, for each seat the OSP system
+    structure that couples it to LumbarSpine.fmu (``cosim/<seat>/OspSystemStructure.xml``), and the
+    nested FMUs of seat plus occupant (``LumbarSpine<Seat>.fmu``)."""
+    from seats.parameters import KINDS
+
+    out_dir = Path(out_dir)
+    fmus = [build_lumbar_spine(out_dir)] + [build_seat(k, out_dir) for k in KINDS]
+    for k in KINDS:
+        write_osp_structure(k, out_dir)
+    fmus += [build_nested(k, out_dir) for k in KINDS]
+    return fmus
+
+
+# -- coupling files ------------------------------------------------------------------------------
+#: recommended communication step of the seat-occupant co-simulation (s): see README, "Seats"
+COSIM_STEP = 1e-4
+
+
+def write_osp_structure(kind: str, out_dir, step: float = COSIM_STEP) -> Path:
+    """Write ``cosim/<kind>/OspSystemStructure.xml`` under ``out_dir``: the seat FMU of ``kind`` and
+    LumbarSpine.fmu (both in ``out_dir``) with seat.az -> seat.az and seat.Fz -> occupant.Fz.
+    The floor acceleration (the seat's floor.az) is the system's free input."""
+    from seats.interface import MODEL_IDENTIFIERS
+
+    seat = MODEL_IDENTIFIERS[kind]
+    folder = Path(out_dir) / "cosim" / kind
+    folder.mkdir(parents=True, exist_ok=True)
+    ns = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
+    xml = f"""<?xml version="1.0" encoding="UTF-8"?>
+<!-- {seat} (the {kind} seat) coupled to LumbarSpine (the occupant), written by lumbar-fmu build.
+     The floor acceleration is fed to seat.floor.az by the host (lumbar-fmu cosim overrides it). -->
+<OspSystemStructure xmlns="{ns}" version="0.1">
+  <StartTime>0.0</StartTime>
+  <BaseStepSize>{step!r}</BaseStepSize>
+  <Algorithm>fixedStep</Algorithm>
+  <Simulators>
+    <Simulator name="seat" source="../../{seat}.fmu" stepSize="{step!r}"/>
+    <Simulator name="occupant" source="../../LumbarSpine.fmu" stepSize="{step!r}"/>
+  </Simulators>
+  <Connections>
+    <VariableConnection>
+      <Variable simulator="seat" name="seat.az"/>
+      <Variable simulator="occupant" name="seat.az"/>
+    </VariableConnection>
+    <VariableConnection>
+      <Variable simulator="occupant" name="seat.Fz"/>
+      <Variable simulator="seat" name="occupant.Fz"/>
+    </VariableConnection>
+  </Connections>
+</OspSystemStructure>
+"""
+    path = folder / "OspSystemStructure.xml"
+    path.write_text(xml, encoding="utf-8")
+    return path
+
+
+def nested_name(kind: str) -> str:
+    """modelIdentifier of the nested seat-plus-occupant FMU of seat ``kind``."""
+    return f"LumbarSpine{kind.capitalize()}"
+
+
+def build_nested(kind: str, out_dir, step: float = COSIM_STEP) -> Path:
+    """Nest the seat FMU of ``kind`` and LumbarSpine.fmu (both already in ``out_dir``) into one FMU
+    with fmu-manipulation-toolbox's FMUContainer: floor.az in; the occupant's and the seat's
+    outputs out; the embedded FMUs' parameters exposed (``lumbarspine.subject``,
+    ``seat<kind>.<parameter>``). The container steps both every ``step`` s (the co-simulation's
+    recommended step) whatever the host's step. Units are added to its modelDescription.xml and
+    the result must validate with zero messages."""
+    from fmu_manipulation_toolbox.assembly import Assembly
+    from lumbar_fmu.interface import lumbar_spine_variables
+    from seats.interface import MODEL_IDENTIFIERS, seat_variables
+
+    out_dir = Path(out_dir)
+    seat_id = MODEL_IDENTIFIERS[kind]
+    seat_fmu, occ_fmu = f"{seat_id}.fmu", "LumbarSpine.fmu"
+    occ_vars, seat_vars = lumbar_spine_variables(), seat_variables(kind)
+    rows = ["rule;from_fmu;from_port;to_fmu;to_port", f"FMU;{seat_fmu};;;", f"FMU;{occ_fmu};;;",
+            f"INPUT;;floor.az;{seat_fmu};floor.az", f"INPUT;;floor.ax;{occ_fmu};seat.ax",
+            f"LINK;{seat_fmu};seat.az;{occ_fmu};seat.az",
+            f"LINK;{occ_fmu};seat.Fz;{seat_fmu};occupant.Fz"]
+    rows += [f"OUTPUT;{occ_fmu};{v.name};;{v.name}" for v in occ_vars if v.causality == "output"]
+    rows += [f"OUTPUT;{seat_fmu};{v.name};;{v.name}" for v in seat_vars if v.causality == "output"]
+    name = nested_name(kind)
+    with tempfile.TemporaryDirectory(prefix="lumbar_fmu_nest_") as tmp:
+        tmp = Path(tmp)
+        for f in (seat_fmu, occ_fmu):
+            shutil.copy2(out_dir / f, tmp / f)
+        (tmp / f"{name}.csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
+        import logging
+
+        logging.getLogger("fmu_manipulation_toolbox").setLevel(logging.ERROR)
+        asm = Assembly(f"{name}.csv", fmu_directory=tmp, default_step_size=step, default_auto_input=False,
+                       default_auto_output=False, default_auto_link=False, default_auto_parameter=True)
+        asm.make_fmu()
+        fmu = out_dir / f"{name}.fmu"
+        shutil.move(str(tmp / f"{name}.fmu"), fmu)
+    # units (FMUContainer drops them): exposed names are the embedded ones, or <fmu>.<name>
+    unit_of = {v.name: v.unit for v in occ_vars + seat_vars if v.type == "Real"}
+    unit_of["floor.ax"] = "m/s2"
+    unit_of.update({f"lumbarspine.{v.name}": v.unit for v in occ_vars if v.type == "Real"})
+    unit_of.update({f"{seat_id.lower()}.{v.name}": v.unit for v in seat_vars if v.type == "Real"})
+    entries, root = _read_model_description(fmu)
+    used = set()
+    for sv in root.find("ModelVariables").findall("ScalarVariable"):
+        real = sv.find("Real")
+        unit = unit_of.get(sv.get("name"), "s" if sv.get("causality") == "independent" else None)
+        if real is not None and unit is not None:
+            real.set("unit", unit)
+            used.add(unit)
+    _unit_definitions(root, used)
+    root.set("description", f"LumbarSpine occupant on the {kind} seat ({seat_id}), nested with "
+                            f"FMUContainer: floor acceleration in, joint loads, risk and seat motion out")
+    _write_model_description(fmu, entries, root)
+    problems = validate(fmu)
+    if problems:
+        raise BuildError(f"{fmu.name} does not validate:\n" + "\n".join(problems))
+    return fmu

@@ -46,11 +46,40 @@ def parse_activation(a) -> object:
     return vals
 
 
+def parse_seat_params(text: str | None) -> dict:
+    """--seat-param NAME=VALUE,... as a dict (validated by the seat)."""
+    if not text:
+        return {}
+    out = {}
+    for item in text.split(","):
+        if "=" not in item:
+            raise ValueError(f"--seat-param {text!r}: expected NAME=VALUE pairs separated by commas "
+                             "(lumbar-fmu seats lists the names)")
+        k, v = item.split("=", 1)
+        out[k.strip()] = v.strip()
+    return out
+
+
+def seat_line(j: dict) -> list[str]:
+    s = j["seat"]
+    if s["name"] == "rigid":
+        return []
+    line = (f"seat {s['name']}: pan acceleration peak {s['pan_az_peak_mps2'] / C.GRAVITY:.1f} g, "
+            f"largest compression {s['max_compression_m'] * 1e2:.1f} cm, element force peak "
+            f"{s['peak_seat_force_N']:.0f} N")
+    if s["name"] == "stroking":
+        line += f", stroke used {s['stroke_used_m'] * 1e2:.1f} cm, {s['energy_absorbed_J']:.0f} J absorbed"
+    if s.get("bottomed"):
+        line += " (bottomed out / end stop)"
+    return [line]
+
+
 def cmd_run(a) -> int:
     from .simulate import run
 
     r = run(a.pulse, subject=a.subject, activation=parse_activation(a), muscles=a.muscles, iap=a.iap,
-            duration=a.duration, dt=a.dt, units=a.units, accelerometer_input=a.accelerometer_input)
+            seat=a.seat, seat_params=parse_seat_params(a.seat_param), duration=a.duration, dt=a.dt,
+            units=a.units, accelerometer_input=a.accelerometer_input)
     if a.plot:
         r.plot(a.plot)
     j = r.to_json()
@@ -58,7 +87,8 @@ def cmd_run(a) -> int:
         print(json.dumps(j, indent=2))
     else:
         faa = j["faa_25_562_lumbar"]
-        print(f"{r.subject}, activation {r.activation}, pulse {r.pulse.name} "
+        where = "seat-pan" if a.seat == "rigid" else f"floor, {a.seat} seat,"
+        print(f"{r.subject}, activation {r.activation}, {where} pulse {r.pulse.name} "
               f"({r.pulse.peak_az / C.GRAVITY:.1f} g, {r.pulse.duration * 1e3:.0f} ms), "
               f"{j['duration_s'] * 1e3:.0f} ms at dt {r.dt * 1e6:.0f} us")
         print_loads(j["peak"], r.risk_t12l1, r.subject, [
@@ -70,9 +100,67 @@ def cmd_run(a) -> int:
             *(["muscle tension peaks (N): " + ", ".join(f"{g} {v['peak_N']:.0f}"
                                                            for g, v in j["muscles"].items())]
               if a.muscles else []),
+            *seat_line(j),
             *[f"warning: {w}" for w in j["warnings"]],
             *([f"plot: {a.plot}"] if a.plot else []),
         ])
+    return 0
+
+
+def cmd_cosim(a) -> int:
+    from .cosim import cosim
+
+    r = cosim(a.pulse, a.seat, a.subject, a.activation, step=a.step, duration=a.duration,
+              fmu_dir=a.fmu_dir, seat_params={k: float(v) for k, v in parse_seat_params(a.seat_param).items()})
+    j = r.to_json()
+    if a.json:
+        print(json.dumps(j, indent=2))
+    else:
+        c = j["cosim"]
+        print(f"libcosim: Seat{a.seat.capitalize()}.fmu + LumbarSpine.fmu, {r.subject}, {r.activation}, "
+              f"floor pulse {r.pulse.name}; {c['steps']} steps of {c['step_s'] * 1e6:.0f} us in "
+              f"{c['wall_s']:.2f} s ({c['realtime_factor']:.2f}x real time)")
+        print_loads(j["peak"], j["risk"]["T12L1"], r.subject, [
+            f"DRIz: {j['DRIz']:.2f}", f"lumbar load peak (L5/S1): {j['lumbar_load_peak']:.0f} N",
+            *seat_line({"seat": {**j["seat"], "bottomed": False}})])
+    return 0
+
+
+def cmd_compare_seats(a) -> int:
+    from .compare import compare_seats
+
+    c = compare_seats(a.pulse, a.subject, a.activation, seats=tuple(a.seats.split(",")))
+    plot = c.plot(a.plot) if a.plot else None
+    j = c.to_json()
+    if plot:
+        j["plot"] = str(plot)
+    if a.json:
+        print(json.dumps(j, indent=2))
+        return 0
+    print(f"{c.subject}, {c.activation}, floor pulse {c.pulse} ({j['pulse']['description']})")
+    rows = [[r["seat"], f"{r['T12L1_Fz_peak_N']:.0f}", f"{r['risk_T12L1']:.1%}", f"{r['DRIz']:.1f}",
+             f"{r['lumbar_load_peak_N']:.0f}", "pass" if r["faa_25_562_pass"] else "FAIL",
+             f"{r['stroke_used_m'] * 100:.1f}", f"{r['max_seat_compression_m'] * 100:.1f}",
+             "yes" if r["bottomed"] else "no"] for r in j["seats"]]
+    print(_table(rows, ["seat", "T12L1 peak (N)", "risk", "DRIz", "L5S1 peak (N)", "25.562",
+                        "stroke (cm)", "compression (cm)", "bottomed"]))
+    if plot:
+        print(f"plot: {plot}")
+    return 0
+
+
+def cmd_seats(a) -> int:
+    from seats.parameters import KINDS, describe
+
+    items = {k: describe(k) for k in KINDS}
+    if a.json:
+        print(json.dumps({"seats": items}, indent=2))
+        return 0
+    for k, params in items.items():
+        print(f"{k}:")
+        for p in params:
+            print(f"  {p['name']:24s} {p['value']:<10g} {p['unit']:6s} [{p['low']:g}, {p['high']:g}]  "
+                  f"{p['source']}")
     return 0
 
 
@@ -169,7 +257,8 @@ def parser() -> argparse.ArgumentParser:
     d.add_argument("--json", action="store_true")
     d.set_defaults(func=cmd_demo)
 
-    b = sub.add_parser("build", help="write LumbarSpine.fmu")
+    b = sub.add_parser("build", help="write LumbarSpine.fmu, the seat FMUs, their OSP system "
+                       "structures and the nested seat-plus-occupant FMUs")
     b.add_argument("--out", default=".", help="output folder (default .)")
     b.add_argument("--json", action="store_true")
     b.set_defaults(func=cmd_build)
@@ -184,6 +273,8 @@ def parser() -> argparse.ArgumentParser:
                    help="active and passive musculature (default on; --no-muscles: the bare spine)")
     r.add_argument("--iap", action=argparse.BooleanOptionalAction, default=True,
                    help="intra-abdominal pressure (default on)")
+    _seat_args(r, "rigid", "seat under the occupant (default rigid: the pulse is the seat-pan "
+               "acceleration; otherwise it drives the floor under the seat)")
     r.add_argument("--duration", type=float, default=None,
                    help="run length (s); default the pulse plus 150 ms")
     r.add_argument("--units", default="si", choices=("si", "g"), help="units of a CSV pulse")
@@ -214,7 +305,46 @@ def parser() -> argparse.ArgumentParser:
     ps = sub.add_parser("pulses", help="list the named standard pulses")
     ps.add_argument("--json", action="store_true")
     ps.set_defaults(func=cmd_pulses)
+
+    st = sub.add_parser("seats", help="list the seat models' parameters, ranges and sources")
+    st.add_argument("--json", action="store_true")
+    st.set_defaults(func=cmd_seats)
+
+    from .cosim import DEFAULT_STEP
+
+    cs = sub.add_parser("cosim", help="co-simulate a seat FMU and LumbarSpine.fmu in libcosim")
+    cs.add_argument("--pulse", default="faa-25.562-b1", help="floor pulse (as for run)")
+    _seat_args(cs, "stroking", "seat FMU (default stroking)")
+    cs.add_argument("--subject", default="M50", choices=SUBJECT_NAMES)
+    cs.add_argument("--activation", default="relaxed", choices=("none", "relaxed", "tensed"))
+    cs.add_argument("--step", type=float, default=DEFAULT_STEP,
+                    help=f"communication step (s), default {DEFAULT_STEP:g} (see README: 2 %% agreement)")
+    cs.add_argument("--duration", type=float, default=None, help="default the pulse plus 150 ms")
+    cs.add_argument("--fmu-dir", default=None,
+                    help="folder written by lumbar-fmu build (default: build into a temporary folder)")
+    cs.add_argument("--json", action="store_true")
+    cs.set_defaults(func=cmd_cosim)
+
+    cp = sub.add_parser("compare-seats", help="table and plot of load, risk, DRIz and stroke per seat")
+    cp.add_argument("--pulse", default="faa-27.562-b1", help="floor pulse (as for run)")
+    cp.add_argument("--subject", default="M50", choices=SUBJECT_NAMES)
+    cp.add_argument("--activation", default="relaxed",
+                    choices=("none", "relaxed", "tensed", "relaxed-study", "tensed-study"))
+    cp.add_argument("--seats", default="rigid,cushion,stroking,suspension",
+                    help="comma-separated seats (default all four)")
+    cp.add_argument("--plot", default="compare_seats.png", metavar="FILE.png",
+                    help="plot file (default compare_seats.png; '' for none)")
+    cp.add_argument("--json", action="store_true")
+    cp.set_defaults(func=cmd_compare_seats)
     return p
+
+
+def _seat_args(p, default: str, help_text: str) -> None:
+    from seats.parameters import KINDS
+
+    p.add_argument("--seat", default=default, choices=KINDS, help=help_text)
+    p.add_argument("--seat-param", default=None, metavar="NAME=VALUE,...",
+                   help="seat parameters (lumbar-fmu seats lists names, units and ranges)")
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -35,7 +35,7 @@ def demo(out_dir="lumbar_fmu_demo", pulse: str = DEFAULT_PULSE, as_json: bool = 
                    "Fx": float(res[f"{j}.Fx"][np.argmax(np.abs(res[f"{j}.Fx"]))]),
                    "My": float(res[f"{j}.My"][np.argmax(np.abs(res[f"{j}.My"]))])}
     summary = {
-        "fmu": str(fmu), "pulse": p.describe(), "subject": SUBJECT, "activation": "none",
+        "fmu": str(fmu), "pulse": p.describe(), "subject": SUBJECT, "activation": "relaxed",
         "peak": peak,
         "risk": {"T12L1": float(res["risk.T12L1"][-1]), "T12L1_Fz_peak": float(res["T12L1.Fz_peak"][-1])},
         "DRIz": float(res["DRIz"][-1]), "lumbar_load_peak": float(res["lumbar_load_peak"][-1]),

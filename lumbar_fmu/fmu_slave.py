@@ -1,12 +1,7 @@
-"""The FMU's behaviour, independent of pythonfmu: variables, FMI call order, stepping, state.
+"""LumbarSpine.fmu's behaviour, independent of pythonfmu: its parameters, stepping and state.
 
-``build/lumbar_spine_fmu.py`` (the pythonfmu entry script) forwards every FMI call here. Every call
-goes through ``guard``: an exception is logged as an FMI error and turned into a safe return value,
-so the host process never sees a Python exception.
-
-Call order (FMI 2.0 co-simulation): instantiated -> (setup_experiment) -> initialization mode ->
-step mode -> terminated. Parameters may be set before ``exit_initialization_mode``; inputs at any
-time; ``do_step`` only in step mode and only from the FMU's current time.
+``build/lumbar_spine_fmu.py`` (the pythonfmu entry script) forwards every FMI call here through
+``pythonfmu_slave.GuardedSlave``; the call order and the guard are ``fmi_machine.FmuMachine``'s.
 """
 from __future__ import annotations
 
@@ -18,6 +13,7 @@ import numpy as np
 
 from . import constants as C
 from .core import CoreState, Simulation
+from .fmi_machine import FmuCallError, FmuMachine
 from .interface import MUSCLE_GROUPS, lumbar_spine_variables
 from .layout import (
     GROUPS, OUT_IAP, OUT_MUSCLE,
@@ -56,34 +52,15 @@ def _output_getters(core: "OccupantFmuCore") -> dict:
     return g
 
 
-class FmuCallError(RuntimeError):
-    """An FMI call that cannot be honoured (wrong order, bad value); logged, never raised to the host."""
-
-
-class OccupantFmuCore:
+class OccupantFmuCore(FmuMachine):
     """State machine and numerics of LumbarSpine.fmu. ``log(msg, level)`` reports to the host."""
 
     def __init__(self, log):
-        self._log = log
-        self.variables = {v.name: v for v in lumbar_spine_variables()}
-        self.values = {v.name: v.start for v in self.variables.values()
-                       if v.causality in ("input", "parameter")}
-        self.mode = "instantiated"
-        self.t0 = 0.0
+        super().__init__(log, lumbar_spine_variables())
         self._built_for = None
         self._invalid_reported = False
         self.sim = None
         self._build()
-
-    # -- plumbing -------------------------------------------------------------------------------
-    def guard(self, what: str, fn, default=None):
-        try:
-            return fn()
-        except FmuCallError as exc:
-            self._log(f"{what}: {exc}", "error")
-        except Exception as exc:  # noqa: BLE001 - nothing may escape into the host
-            self._log(f"{what}: unexpected {type(exc).__name__}: {exc}", "error")
-        return default
 
     def _params(self) -> tuple:
         v = self.values
@@ -121,31 +98,6 @@ class OccupantFmuCore:
         self._built_for = p
         self._invalid_reported = False
 
-    # -- variables ------------------------------------------------------------------------------
-    def get(self, name: str):
-        try:
-            return self._getters[name]()
-        except Exception as exc:  # noqa: BLE001
-            self._log(f"get {name}: {type(exc).__name__}: {exc}", "error")
-            return float("nan") if name != "valid" else False
-
-    def _bind(self) -> None:
-        g = _output_getters(self)
-        for name in self.values:
-            g[name] = (lambda n=name: self.values[n])
-        self._getters = g
-
-    def set(self, name: str, value) -> None:
-        var = self.variables.get(name)
-        if var is None:
-            self._log(f"set {name}: no such variable", "error")
-            return
-        if var.causality == "parameter" and self.mode not in ("instantiated", "initialization"):
-            self._log(f"set {name}: parameters are fixed after initialisation (mode {self.mode}); "
-                      "the value is ignored", "error")
-            return
-        self.values[name] = value
-
     def risk(self) -> float:
         f = max(float(self.sim.state.track[TR_PEAK_FZ + J_T12L1]), 0.0) / self.sim.model.subject.risk_force
         return 1.0 - math.exp(-((f / C.RISK_SCALE_M50) ** C.RISK_SHAPE_M50))
@@ -153,48 +105,22 @@ class OccupantFmuCore:
     def valid(self) -> bool:
         return self.sim.max_compression() <= C.MAX_JOINT_COMPRESSION
 
-    # -- FMI calls ------------------------------------------------------------------------------
-    def setup(self, start_time: float) -> None:
-        if self.mode != "instantiated":
-            raise FmuCallError(f"setup_experiment called in mode {self.mode}; it belongs before "
-                               "initialisation")
-        if not math.isfinite(start_time):
-            raise FmuCallError(f"start time {start_time!r} is not finite")
-        self.t0 = float(start_time)
+    # -- FmuMachine hooks -------------------------------------------------------------------
+    def _output_getters(self) -> dict:
+        return _output_getters(self)
 
-    def enter_initialization(self) -> None:
-        if self.mode != "instantiated":
-            raise FmuCallError(f"enter_initialization_mode called in mode {self.mode}")
-        self.mode = "initialization"
+    def _time(self) -> float:
+        return self.sim.t
 
-    def exit_initialization(self) -> None:
-        if self.mode != "initialization":
-            raise FmuCallError(f"exit_initialization_mode called in mode {self.mode}; call "
-                               "enter_initialization_mode first")
-        try:
-            self._check_params()
-            self._build()
-        except FmuCallError:
-            self.mode = "error"
-            raise
-        self.mode = "step"
-        self._log(f"LumbarSpine ready: subject {self.sim.model.subject.name}, activation "
-                  f"{ACTIVATION_CODES[int(self.values['activation'])]}, muscles "
-                  f"{bool(self.values['muscles'])}, iap {bool(self.values['iap'])}, internal step "
-                  f"{self.sim.dt * 1e6:.0f} us, static T12/L1 {self.get('T12L1.Fz'):.1f} N, IAP "
-                  f"{self.get('iap.p'):.0f} Pa", "info")
+    def _ready_message(self) -> str:
+        return (f"LumbarSpine ready: subject {self.sim.model.subject.name}, activation "
+                f"{ACTIVATION_CODES[int(self.values['activation'])]}, muscles "
+                f"{bool(self.values['muscles'])}, iap {bool(self.values['iap'])}, internal step "
+                f"{self.sim.dt * 1e6:.0f} us, static T12/L1 {self.get('T12L1.Fz'):.1f} N, IAP "
+                f"{self.get('iap.p'):.0f} Pa")
 
-    def do_step(self, current_time: float, step_size: float) -> bool:
-        if self.mode != "step":
-            why = ("initialisation failed (see the error above)" if self.mode == "error"
-                   else f"the FMU is in mode {self.mode}; call exit_initialization_mode first")
-            raise FmuCallError(f"do_step refused: {why}")
+    def _step(self, step_size: float) -> None:
         now = self.t0 + self.sim.t
-        if not (math.isfinite(current_time) and abs(current_time - now) <= 1e-9 * max(1.0, abs(now))):
-            raise FmuCallError(f"do_step from t = {current_time!r} s but the FMU is at t = {now:.9g} s; "
-                               "steps must follow each other (roll back with fmi2SetFMUstate)")
-        if not (math.isfinite(step_size) and 0.0 < step_size <= 10.0):
-            raise FmuCallError(f"communication step {step_size!r} s outside the accepted range 0-10 s")
         az = float(self.values["seat.az"])
         ax = float(self.values["seat.ax"])
         lim = C.MAX_SEAT_ACCELERATION
@@ -219,10 +145,6 @@ class OccupantFmuCore:
                       f"{comp[j] * 1e3:.2f} mm, beyond the {C.MAX_JOINT_COMPRESSION * 1e3:.0f} mm "
                       "valid range of its law: results from here on are extrapolated", "warning")
             self._invalid_reported = True
-        return True
-
-    def terminate(self) -> None:
-        self.mode = "terminated"
 
     # -- state ----------------------------------------------------------------------------------
     def get_state(self) -> dict:

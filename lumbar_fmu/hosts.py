@@ -91,3 +91,4 @@ def release_pythonfmu_state(resources: str | None, model_identifier: str) -> boo
     fn.restype = None
     fn()
     return True
+

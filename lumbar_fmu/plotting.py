@@ -74,3 +74,52 @@ def plot_experiment(result, path) -> Path:
     title = (f"potted spine, D = {result.peak_displacement * 1e3:.2f} mm: T12/L1 peak "
              f"{result.t12l1_peak:.0f} N, E = {result.energy_at_peak:.1f} J")
     return plot_loads_and_risk(result.time, result.fz, result.subject, result.t12l1_peak, title, path)
+
+
+def plot_seat_comparison(comp, path) -> Path:
+    """T12/L1 force and seat-pan acceleration histories per seat (left), and bars of peak T12/L1
+    force, risk, DRIz and stroke per seat (right)."""
+    from .layout import OUT_PAN_AZ
+
+    plt = _figure()
+    fig = plt.figure(figsize=(13, 6.5))
+    gs = fig.add_gridspec(2, 3, width_ratios=[1.6, 1, 1])
+    ax_f = fig.add_subplot(gs[0, 0])
+    ax_a = fig.add_subplot(gs[1, 0], sharex=ax_f)
+    colors = plt.get_cmap("tab10")
+    j = JOINT_NAMES.index("T12L1")
+    for k, (seat, r) in enumerate(comp.results.items()):
+        t = np.asarray(r.time) * 1e3
+        ax_f.plot(t, r.rec[:, OUT_FZ + j], color=colors(k), lw=1.4, label=seat)
+        ax_a.plot(t, r.rec[:, OUT_PAN_AZ] / C.GRAVITY, color=colors(k), lw=1.2, label=seat)
+    first = next(iter(comp.results.values()))
+    ax_a.plot(np.asarray(first.time) * 1e3, np.asarray(first.az) / C.GRAVITY, color="0.4", lw=1, ls="--",
+              label="floor")
+    ax_f.set_ylabel("T12/L1 compression (N)")
+    ax_f.set_title(f"{comp.subject}, {comp.activation}, floor pulse {comp.pulse}", fontsize=10)
+    ax_a.set_ylabel("seat-pan acceleration (g)")
+    ax_a.set_xlabel("time (ms)")
+    for ax in (ax_f, ax_a):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    rows = comp.rows()
+    names = [r["seat"] for r in rows]
+    bars = [("T12L1_Fz_peak_N", "peak T12/L1 (N)", 1.0), ("risk_T12L1", "T12/L1 fracture risk (%)", 100.0),
+            ("DRIz", "DRIz", 1.0), ("stroke_used_m", "stroke used / seat compression (cm)", 100.0)]
+    for i, (key, label, scale) in enumerate(bars):
+        ax = fig.add_subplot(gs[i // 2, 1 + i % 2])
+        vals = [(r[key] if key != "stroke_used_m" else max(r["stroke_used_m"], r["max_seat_compression_m"]))
+                * scale for r in rows]
+        ax.bar(names, vals, color=[colors(k) for k in range(len(names))])
+        for x, v in enumerate(vals):
+            ax.text(x, v, f"{v:.3g}" if abs(v) < 1000 else f"{v:.0f}", ha="center", va="bottom", fontsize=8)
+        ax.set_title(label, fontsize=9)
+        ax.tick_params(axis="x", labelsize=8, rotation=20)
+        ax.grid(alpha=0.3, axis="y")
+        if key == "DRIz":
+            ax.axhline(C.DRI_5PCT, color="crimson", ls=":", lw=1)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path

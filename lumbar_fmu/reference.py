@@ -23,7 +23,7 @@ from .layout import IACT, ITIS, IXS, NMC, MP_TAU_ACT, MP_TAU_DEACT, NG, NPRONY, 
 from .model import Model
 from .tissue import column_rates
 from .layout import ISEAT, NSEAT, OUT_PAN_AZ, OUT_SEAT_ACC, SEAT_E, SEAT_P, SEAT_S, SEAT_V
-from seats.parameters import SP_K, SP_KIND, SP_LIMIT, STROKING
+from seats.parameters import SP_K, SP_KIND, SP_LIMIT, SP_STROKE, STROKING
 
 
 @dataclass
@@ -97,7 +97,7 @@ def integrate(model: Model, az, ax, duration: float, rtol: float = 1e-10, atol: 
             dy[SEAT_S] = y[SEAT_V]
             dy[SEAT_V] = out[OUT_SEAT_ACC]
             # rate form of the absorber's return mapping: it strokes while at its limit load
-            if seat[SP_KIND] == STROKING and -y[SEAT_V] > 0.0 and \
+            if seat[SP_KIND] == STROKING and -y[SEAT_V] > 0.0 and y[SEAT_P] < seat[SP_STROKE] and \
                     seat[SP_K] * (-y[SEAT_S] - y[SEAT_P]) >= seat[SP_LIMIT] * (1.0 - 1e-9):
                 dy[SEAT_P] = -y[SEAT_V]
                 dy[SEAT_E] = seat[SP_LIMIT] * -y[SEAT_V]

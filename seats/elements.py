@@ -60,12 +60,14 @@ def element_force(sp, s, v, p):
 @njit(cache=True, inline="always")
 def stroke_update(sp, s, p):
     """Return mapping of the stroking seat's absorber after a step to displacement ``s``: the new
-    plastic stroke and the energy absorbed over the step (J): limit load times the stroke added."""
+    plastic stroke (at most the available stroke) and the energy absorbed over the step (J): limit
+    load times the stroke added."""
     if int(sp[SP_KIND]) != STROKING:
         return p, 0.0
     delta = -s
     if sp[SP_K] * (delta - p) > sp[SP_LIMIT]:
-        p_new = delta - sp[SP_LIMIT] / sp[SP_K]
+        # the absorber cannot stroke past its travel: beyond it the end stop carries the load
+        p_new = min(delta - sp[SP_LIMIT] / sp[SP_K], sp[SP_STROKE])
         if p_new > p:
             return p_new, sp[SP_LIMIT] * (p_new - p)
     return p, 0.0
@@ -96,3 +98,19 @@ def static_displacement(sp, load: float) -> float:
                          f"{load:.0f} N: it would stroke at rest")
     lo = -1.0
     return float(brentq(lambda s: element_force(sp, s, 0.0, 0.0) - load, lo, 0.0, xtol=1e-14))
+
+
+def stiffest(sp) -> float:
+    """Largest tangent stiffness the element reaches (N/m): bounds the stable internal step."""
+    kind = int(sp[SP_KIND])
+    if kind == CUSHION:
+        h, eb = sp[SP_THICK], sp[SP_EPSB]
+        d = 1e-6 * eb
+        k_foam = sp[SP_AREA] * (foam_stress(eb, sp[SP_E], sp[SP_EPSD], sp[SP_NEXP])
+                                - foam_stress(eb - d, sp[SP_E], sp[SP_EPSD], sp[SP_NEXP])) / (d * h)
+        return k_foam + sp[SP_KB]
+    if kind == STROKING:
+        return sp[SP_K] + sp[SP_STOP_K]
+    if kind == SUSPENSION:
+        return sp[SP_K] + sp[SP_STOP_K]
+    return 0.0

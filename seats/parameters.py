@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 
 GRAVITY = 9.80665
-#: Seat-borne mass of the M50 occupant model (kg): the LumbarSpine seated model's total mass
+#: Seat-borne mass of the M50 occupant model (kg): the LumbarSpine seated model's total mass, 48.373 kg
 #: (pelvis/thighs, spine, abdomen, upper torso), the default effective occupant mass of the seats.
-OCCUPANT_SEAT_MASS = 46.57
+OCCUPANT_SEAT_MASS = 48.37
 
 KINDS = ("rigid", "cushion", "stroking", "suspension")
 RIGID, CUSHION, STROKING, SUSPENSION = range(4)
@@ -71,7 +71,7 @@ PARAMETERS: dict[str, tuple[Param, ...]] = {
               "chosen: strain at which the foam is fully densified and the occupant bears on the pan"),
         Param("bottom_stiffness", 2.0e6, "N/m", 1.0e4, 1.0e8,
               "chosen: bottomed-out foam on a rigid pan, ~2 MN/m (stiffer than the 195 kN/m buttock)"),
-        Param("damping", 400.0, "N s/m", 0.0, 1.0e5,
+        Param("damping", 400.0, "N.s/m", 0.0, 1.0e5,
               "chosen: foam damping ratio ~0.2 on the occupant (viscoelastic seat foam, 0.1-0.3)"),
     ),
     "stroking": (
@@ -87,7 +87,7 @@ PARAMETERS: dict[str, tuple[Param, ...]] = {
               "chosen: elastic stiffness of the absorber and rails before it strokes"),
         Param("end_stop_stiffness", 5.0e6, "N/m", 1.0e4, 1.0e9,
               "chosen: steel end-of-stroke stop"),
-        Param("end_stop_damping", 2.0e3, "N s/m", 0.0, 1.0e6, "chosen: end-stop contact damping"),
+        Param("end_stop_damping", 2.0e3, "N.s/m", 0.0, 1.0e6, "chosen: end-stop contact damping"),
     ),
     "suspension": (
         Param("pan_mass", 10.0, "kg", 1.0, 50.0,
@@ -101,7 +101,7 @@ PARAMETERS: dict[str, tuple[Param, ...]] = {
               "seats-and-pulses.md: travel 10-20 cm, half above and half below the static position"),
         Param("end_stop_stiffness", 1.0e6, "N/m", 1.0e3, 1.0e9,
               "chosen: elastomer bump stops, ~1 MN/m"),
-        Param("end_stop_damping", 2.0e3, "N s/m", 0.0, 1.0e6, "chosen: bump-stop damping"),
+        Param("end_stop_damping", 2.0e3, "N.s/m", 0.0, 1.0e6, "chosen: bump-stop damping"),
     ),
 }
 
@@ -132,8 +132,9 @@ def values(kind: str, **overrides) -> dict[str, float]:
         except (TypeError, ValueError):
             raise SeatError(f"seat {kind} parameter {name} = {v!r} is not a number") from None
         if not (math.isfinite(v) and p.low <= v <= p.high):
-            raise SeatError(f"seat {kind} parameter {name} = {v!r} {p.unit} outside the accepted range "
-                            f"{p.low:g}-{p.high:g} {p.unit}")
+            u = "" if p.unit == "1" else f" {p.unit}"
+            raise SeatError(f"seat {kind} parameter {name} = {v!r}{u} outside the accepted range "
+                            f"{p.low:g}-{p.high:g}{u}")
         out[name] = v
     return out
 

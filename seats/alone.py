@@ -1,0 +1,176 @@
+"""A seat on its own: its pan (plus an optional rigid payload) on its element over a moving floor,
+loaded by a given occupant force. The numerics of the seat FMUs and of seat-alone studies
+(transmissibility, drop tests with a rigid mass); the coupled seat-occupant solve is the occupant
+integrator's (``lumbar_fmu.integrator``), which uses the same element kernels.
+
+State ``y`` (layout Y_*): pan displacement s and rate v relative to the floor (m, m/s, up
+positive), plastic stroke p (m, down), absorbed energy (J), floor position and velocity (m, m/s,
+from the floor acceleration), pan relative acceleration (m/s^2). Outputs ``out`` (layout O_*).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .elements import bottomed, element_force, static_displacement, stroke_update
+from .parameters import GRAVITY, RIGID, SP_KIND, SP_MASS, check_kind, seat_parameters
+
+Y_S, Y_V, Y_P, Y_E, Y_ZF, Y_VF, Y_A = range(7)
+NY = 7
+O_PAN_AZ, O_S, O_V, O_FEL, O_STROKE, O_EABS, O_BOTTOM, O_FLOOR_Z, O_FLOOR_V = range(9)
+NO = 9
+
+#: largest internal step of the seat alone (s): ~1/20 of the stiffest period of the default seats
+#: (the bottomed cushion top, 2 MN/m on 1 kg: 4.4 ms); the step is also kept below the critical step
+MAX_DT = 50e-6
+
+
+@njit(cache=True, inline="always")
+def relative_acceleration(sp, s, v, p, floor_az, occ_fz, payload, g):
+    """Pan acceleration relative to the floor (m/s^2) and the element force (N).
+
+    ``occ_fz``: occupant force on the pan (N, down); ``payload``: rigid mass moving with the pan
+    (kg). The rigid seat's pan moves with the floor; its element force is then the reaction."""
+    m = sp[SP_MASS] + payload
+    if int(sp[SP_KIND]) == RIGID:
+        return 0.0, occ_fz + m * (g + floor_az)
+    f_el = element_force(sp, s, v, p)
+    return (f_el - occ_fz - m * g) / m - floor_az, f_el
+
+
+@njit(cache=True)
+def fill_outputs(sp, y, f_el, floor_az, out):
+    out[O_PAN_AZ] = floor_az + y[Y_A]
+    out[O_S] = y[Y_S]
+    out[O_V] = y[Y_V]
+    out[O_FEL] = f_el
+    out[O_STROKE] = y[Y_P]
+    out[O_EABS] = y[Y_E]
+    out[O_BOTTOM] = bottomed(sp, y[Y_S])
+    out[O_FLOOR_Z] = y[Y_ZF]
+    out[O_FLOOR_V] = y[Y_VF]
+
+
+@njit(cache=True, error_model="numpy")
+def advance(y, out, sp, dt, n, floor_az, occ_fz, payload, g, rec):
+    """Advance ``n`` steps of ``dt`` (s) with velocity Verlet (the occupant integrator's scheme).
+
+    ``floor_az`` (n+1,) floor acceleration at the step times, or (1,) held; ``occ_fz`` likewise
+    (N, down). Rows of ``rec`` (n+1 or 0 rows) receive ``out`` at each step time. Returns 0 or the
+    1-based step at which the state stopped being finite."""
+    h = 0.5 * dt
+    held_a = floor_az.shape[0] == 1
+    held_f = occ_fz.shape[0] == 1
+    record = rec.shape[0] > 0
+    a0f = floor_az[0]
+    a_rel, f_el = relative_acceleration(sp, y[Y_S], y[Y_V], y[Y_P], a0f, occ_fz[0], payload, g)
+    y[Y_A] = a_rel
+    fill_outputs(sp, y, f_el, a0f, out)
+    if record:
+        rec[0, :] = out
+    for k in range(n):
+        a1f = floor_az[0] if held_a else floor_az[k + 1]
+        f1 = occ_fz[0] if held_f else occ_fz[k + 1]
+        y[Y_ZF] += dt * (y[Y_VF] + h * a0f)
+        y[Y_VF] += h * (a0f + a1f)
+        vh = y[Y_V] + h * y[Y_A]
+        y[Y_S] += dt * vh
+        p_new, d_e = stroke_update(sp, y[Y_S], y[Y_P])
+        y[Y_P] = p_new
+        y[Y_E] += d_e
+        a_rel, f_el = relative_acceleration(sp, y[Y_S], vh + h * y[Y_A], y[Y_P], a1f, f1, payload, g)
+        y[Y_V] = vh + h * a_rel
+        y[Y_A] = a_rel
+        a0f = a1f
+        fill_outputs(sp, y, f_el, a1f, out)
+        if record:
+            rec[k + 1, :] = out
+        if not (math.isfinite(y[Y_S]) and math.isfinite(y[Y_V])):
+            return k + 1
+    return 0
+
+
+def critical_dt(sp: np.ndarray, payload: float = 0.0) -> float:
+    """An internal step safe for the seat's stiffest state (s): 0.2 / omega_max."""
+    from .elements import stiffest
+
+    m = sp[SP_MASS] + payload
+    k = stiffest(sp)
+    if k <= 0.0:
+        return MAX_DT
+    return min(MAX_DT, 0.2 / math.sqrt(k / m))
+
+
+class SeatAlone:
+    """One seat at static equilibrium under ``preload`` (N, the occupant's static force on the pan)
+    and a rigid ``payload`` (kg), advanced by the seat-alone kernel."""
+
+    def __init__(self, kind: str, params: dict | None = None, *, preload: float = 0.0,
+                 payload: float = 0.0, gravity: float = GRAVITY, dt: float | None = None):
+        self.kind = check_kind(kind)
+        for name, v, lo, hi, unit in (("preload", preload, 0.0, 1e5, "N"),
+                                      ("payload", payload, 0.0, 500.0, "kg"),
+                                      ("gravity", gravity, 0.0, 30.0, "m/s2")):
+            if not (math.isfinite(v) and lo <= v <= hi):
+                from .parameters import SeatError
+
+                raise SeatError(f"{name} = {v!r} {unit} outside the accepted range {lo:g}-{hi:g} {unit}")
+        self.sp = seat_parameters(self.kind, **(params or {}))
+        self.preload = float(preload)
+        self.payload = float(payload)
+        self.g = float(gravity)
+        self.dt = critical_dt(self.sp, self.payload) if dt is None else float(dt)
+        load = self.preload + (self.sp[SP_MASS] + self.payload) * self.g
+        self.s0 = static_displacement(self.sp, load)
+        self._no_rec = np.zeros((0, NO))
+        self._hold_a = np.zeros(1)
+        self._hold_f = np.zeros(1)
+        self.reset()
+
+    def reset(self) -> None:
+        self.t = 0.0
+        y = np.zeros(NY)
+        y[Y_S] = self.s0
+        out = np.zeros(NO)
+        advance(y, out, self.sp, self.dt, 0, np.zeros(1), np.array([self.preload]), self.payload,
+                self.g, self._no_rec)
+        if getattr(self, "y", None) is None:
+            self.y, self.out = y, out
+        else:  # keep the same array objects
+            self.y[:] = y
+            self.out[:] = out
+
+    def advance_hold(self, h: float, floor_az: float, occ_fz: float, fz_rate: float = 0.0) -> int:
+        """One communication step of ``h`` s with the floor acceleration held and the occupant force
+        held (``fz_rate`` = 0) or ramped at ``fz_rate`` (N/s) from ``occ_fz``."""
+        n = max(1, math.ceil(h / self.dt - 1e-9))
+        self._hold_a[0] = floor_az
+        if fz_rate == 0.0:
+            self._hold_f[0] = occ_fz
+            f = self._hold_f
+        else:
+            f = occ_fz + fz_rate * np.linspace(0.0, h, n + 1)
+        status = advance(self.y, self.out, self.sp, h / n, n, self._hold_a, f, self.payload, self.g,
+                         self._no_rec)
+        self.t += h
+        return int(status)
+
+    def run(self, t: np.ndarray, floor_az: np.ndarray, occ_fz: np.ndarray | None = None) -> np.ndarray:
+        """Outputs (len(t), NO) over uniformly spaced times ``t`` (spacing <= the internal step is
+        not required: each interval is split into equal internal steps)."""
+        t = np.asarray(t, float)
+        a = np.asarray(floor_az, float)
+        f = np.full_like(a, self.preload) if occ_fz is None else np.asarray(occ_fz, float)
+        step = float(t[1] - t[0])
+        sub = max(1, math.ceil(step / self.dt - 1e-9))
+        # the input sampled at the internal steps, linearly interpolated between the samples
+        ti = np.linspace(t[0], t[-1], (len(t) - 1) * sub + 1)
+        rec = np.zeros((len(ti), NO))
+        status = advance(self.y, self.out, self.sp, step / sub, len(ti) - 1, np.interp(ti, t, a),
+                         np.interp(ti, t, f), self.payload, self.g, rec)
+        if status:
+            raise FloatingPointError(f"the seat state stopped being finite at step {status}")
+        self.t = float(t[-1])
+        return rec[::sub]
