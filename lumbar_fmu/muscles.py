@@ -27,21 +27,35 @@ from .layout import (
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
+def _exp_taylor(x):
+    """exp(x) for |x| < 0.5: degree-10 Taylor polynomial (relative error < 2e-11)."""
+    p = 1.0 / 3628800.0
+    p = 1.0 / 362880.0 + x * p
+    p = 1.0 / 40320.0 + x * p
+    p = 1.0 / 5040.0 + x * p
+    p = 1.0 / 720.0 + x * p
+    p = 1.0 / 120.0 + x * p
+    p = 1.0 / 24.0 + x * p
+    p = 1.0 / 6.0 + x * p
+    p = 0.5 + x * p
+    p = 1.0 + x * p
+    return 1.0 + x * p
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
 def exp_near_zero(x):
-    """exp(x): degree-10 Taylor polynomial for |x| < 0.5 (relative error < 2e-11, several times
-    cheaper than the libm call that serves larger |x|). Muscle strains stay near 0 in most steps."""
-    if abs(x) < 0.5:
-        p = 1.0 / 3628800.0
-        p = 1.0 / 362880.0 + x * p
-        p = 1.0 / 40320.0 + x * p
-        p = 1.0 / 5040.0 + x * p
-        p = 1.0 / 720.0 + x * p
-        p = 1.0 / 120.0 + x * p
-        p = 1.0 / 24.0 + x * p
-        p = 1.0 / 6.0 + x * p
-        p = 0.5 + x * p
-        p = 1.0 + x * p
-        return 1.0 + x * p
+    """exp(x), several times cheaper than the libm call: the Taylor polynomial for |x| < 0.5, and
+    for |x| < 8 the polynomial at x/16 raised to the 16th power by four squarings (relative error
+    < 1e-9); libm beyond. Muscle strains stay near 0 in most steps; impacts stretch them further."""
+    ax = abs(x)
+    if ax < 0.5:
+        return _exp_taylor(x)
+    if ax < 8.0:
+        y = _exp_taylor(0.0625 * x)
+        y *= y
+        y *= y
+        y *= y
+        return y * y
     return math.exp(x)
 
 

@@ -40,8 +40,9 @@ class SeatFmuCore(FmuMachine):
             var = self.variables[name]
             value = float(self.values[name])
             if not (np.isfinite(value) and var.min <= value <= var.max):
-                raise FmuCallError(f"parameter {name} = {value!r} {var.unit} outside the accepted range "
-                                   f"{var.min:g}-{var.max:g} {var.unit}")
+                u = "" if var.unit == "1" else f" {var.unit}"
+                raise FmuCallError(f"parameter {name} = {value!r}{u} outside the accepted range "
+                                   f"{var.min:g}-{var.max:g}{u}")
 
     def _build(self) -> None:
         p = self._params()

@@ -23,7 +23,7 @@ import numpy as np
 GRAVITY = 9.80665
 #: Seat-borne mass of the M50 occupant model (kg): the LumbarSpine seated model's total mass, 48.373 kg
 #: (pelvis/thighs, spine, abdomen, upper torso), the default effective occupant mass of the seats.
-OCCUPANT_SEAT_MASS = 48.37
+OCCUPANT_SEAT_MASS = 48.373
 
 KINDS = ("rigid", "cushion", "stroking", "suspension")
 RIGID, CUSHION, STROKING, SUSPENSION = range(4)

@@ -1,6 +1,12 @@
 """A small fmpy-based FMI 2.0 host for the tests: instantiate, initialise, step, and capture the log."""
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import (
@@ -71,3 +77,22 @@ class Host:
             self.fmu.freeInstance()
 
 
+def in_subprocess(code: str, fmu, header: str = "") -> dict:
+    """Run ``code`` (FMU_PATH replaced by ``fmu``) in a fresh Python: a crash cannot take the test
+    session down. Returns the last JSON line it prints."""
+    script = header + textwrap.dedent(code).replace("FMU_PATH", repr(str(fmu)))
+    p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300,
+                       cwd=str(Path(__file__).parent))
+    assert p.returncode == 0, (p.returncode, p.stdout[-3000:], p.stderr[-3000:])
+    return json_line(p.stdout)
+
+
+def json_line(stdout: str) -> dict:
+    """The last line of ``stdout`` that is a JSON object (hosts print their own log lines too)."""
+    return json.loads([ln for ln in stdout.splitlines() if ln.startswith("{")][-1])
+
+
+HEADER = """
+import json, math
+from fmu_host import Host
+"""

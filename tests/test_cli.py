@@ -87,6 +87,9 @@ def test_pulses_listing(cli_env):
     (["run", "--pulse", "/no/such.csv"], "does not exist"),
     (["run", "--pulse", "halfsine:5g:50ms", "--duration", "-2"], "duration"),
     (["experiment", "sacral-displacement", "--peak-mm", "-1"], "accepted range"),
+    (["run", "--seat", "stroking", "--seat-param", "limit_load_g=50"], "accepted range 2-40"),
+    (["run", "--seat", "cushion", "--seat-param", "thickness"], "NAME=VALUE"),
+    (["run", "--seat", "suspension", "--seat-param", "springs=3"], "has no parameter 'springs'"),
 ])
 def test_errors_are_clear(cli_env, args, match):
     p = cli(*args, env=cli_env, check=False)
@@ -97,3 +100,36 @@ def test_errors_are_clear(cli_env, args, match):
 def test_unknown_subject_rejected(cli_env):
     p = cli("run", "--subject", "M95", env=cli_env, check=False)
     assert p.returncode == 2 and "M50" in p.stderr
+
+
+def test_run_on_a_seat_json(cli_env):
+    j = json.loads(cli("run", "--pulse", "faa-27.562-b1", "--seat", "stroking", "--seat-param",
+                       "limit_load_g=12", "--json", env=cli_env).stdout)
+    s = j["seat"]
+    assert s["name"] == "stroking" and s["stroke_used_m"] > 0 and s["energy_absorbed_J"] > 0
+    assert s["peak_seat_force_N"] == pytest.approx(12 * 9.80665 * (48.373 + 12.0), rel=1e-6)
+    rigid = json.loads(cli("run", "--pulse", "faa-27.562-b1", "--json", env=cli_env).stdout)
+    assert rigid["seat"] == {"name": "rigid", "pan_az_peak_mps2": pytest.approx(30 * 9.80665, rel=1e-3)}
+    assert j["peak"]["T12L1"]["Fz"] < rigid["peak"]["T12L1"]["Fz"]
+
+
+def test_compare_seats_table_and_plot(cli_env, tmp_path):
+    png = tmp_path / "seats.png"
+    j = json.loads(cli("compare-seats", "--pulse", "halfsine:10g:100ms", "--plot", str(png), "--json",
+                       env=cli_env).stdout)
+    rows = {r["seat"]: r for r in j["seats"]}
+    assert set(rows) == {"rigid", "cushion", "stroking", "suspension"}
+    for r in rows.values():
+        assert r["T12L1_Fz_peak_N"] > 0 and 0 <= r["risk_T12L1"] <= 1 and r["DRIz"] > 0
+    assert rows["rigid"]["stroke_used_m"] == 0.0
+    assert png.stat().st_size > 10_000
+    text = cli("compare-seats", "--pulse", "halfsine:10g:100ms", "--plot", "", env=cli_env).stdout
+    assert "stroke (cm)" in text and "suspension" in text
+
+
+def test_seats_listing(cli_env):
+    j = json.loads(cli("seats", "--json", env=cli_env).stdout)
+    assert set(j["seats"]) == {"rigid", "cushion", "stroking", "suspension"}
+    for params in j["seats"].values():
+        for q in params:
+            assert q["low"] <= q["value"] <= q["high"] and q["unit"] and q["source"]

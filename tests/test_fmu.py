@@ -1,5 +1,4 @@
 """LumbarSpine.fmu built from scratch in this session, in real FMI hosts."""
-import json
 import subprocess
 import sys
 import textwrap
@@ -7,7 +6,7 @@ import textwrap
 import numpy as np
 import pytest
 
-from fmu_host import Host
+from fmu_host import HEADER, Host, in_subprocess, json_line
 from lumbar_fmu.fmu_run import OUTPUTS, simulate_pulse
 from lumbar_fmu.layout import CONTRACT_JOINTS, JOINT_NAMES, OUT_FZ
 from lumbar_fmu.simulate import run
@@ -177,27 +176,8 @@ def test_variable_communication_steps(lumbar_fmu_path, api_run):
         h.close()
 
 
-def _in_subprocess(code: str, fmu, header: str = "") -> dict:
-    script = header + textwrap.dedent(code).replace("FMU_PATH", repr(str(fmu)))
-    p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300,
-                       cwd=str(__import__("pathlib").Path(__file__).parent))
-    assert p.returncode == 0, (p.returncode, p.stdout[-3000:], p.stderr[-3000:])
-    return _json_line(p.stdout)
-
-
-def _json_line(stdout: str) -> dict:
-    """The last line of ``stdout`` that is a JSON object (hosts print their own log lines too)."""
-    return json.loads([ln for ln in stdout.splitlines() if ln.startswith("{")][-1])
-
-
-HEADER = """
-import json, math
-from fmu_host import Host
-"""
-
-
 def test_nan_input_error_status_host_survives(lumbar_fmu_path):
-    r = _in_subprocess("""
+    r = in_subprocess("""
     h = Host(FMU_PATH, "nan")
     h.step(1e-3)
     h.set("seat.az", math.nan)
@@ -231,7 +211,7 @@ def math_isfinite(x):
 
 
 def test_bad_parameters_and_call_order(lumbar_fmu_path):
-    r = _in_subprocess("""
+    r = in_subprocess("""
     out = {}
     h = Host(FMU_PATH, "bad", init=False)
     try:
@@ -320,7 +300,7 @@ def _ecos_available():
 @pytest.mark.skipif(_ecos_available() is not None, reason=f"ecospy cannot load: {_ecos_available()} "
                     "(install Debian libtbb12)")
 def test_ecospy_in_process(lumbar_fmu_path):
-    r = _in_subprocess("""
+    r = in_subprocess("""
     import json
     from ecospy.EcosSimulation import EcosSimulation
     from ecospy.EcosSimulationStructure import EcosSimulationStructure
@@ -366,7 +346,7 @@ def test_ecospy_proxyfmu_out_of_process(lumbar_fmu_path):
     """).replace("FMU_PATH", repr(str(lumbar_fmu_path)))
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, env=env)
     assert p.returncode == 0, p.stderr[-3000:]
-    r = _json_line(p.stdout)
+    r = json_line(p.stdout)
     h = Host(lumbar_fmu_path, "ref")
     try:
         for _ in range(50):
