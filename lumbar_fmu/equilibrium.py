@@ -18,6 +18,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+from numba import njit
 
 from .dynamics import evaluate
 from .layout import (
@@ -56,6 +57,67 @@ def _forces(model: Model, q: np.ndarray, jl: np.ndarray, iap: np.ndarray) -> tup
     return acc * model.mass, out
 
 
+@njit(cache=True)
+def _residual(x, q0, solve, n_h, free_vref, p_target, vref0, v_scale, xs, seat_state, free, mass,
+              imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, r, q, jl_w, iap_w):
+    """Residual of the static problem at the unknowns ``x`` into ``r``: net generalized forces on the
+    free DOF (N, N m), then the IAP error (Pa) when the reference volume is an unknown. ``x`` holds
+    the positions ``q[solve]``, then ``n_h`` bending rest angles (posture hold), then the V_ref
+    offset (mm of cavity height)."""
+    n_q = solve.size
+    q[:] = q0
+    for i in range(n_q):
+        q[solve[i]] = x[i]
+    jl_w[:, :] = jl
+    for j in range(n_h):
+        jl_w[j, JL_PHI0] = x[n_q + j]
+    acc = np.zeros(NQ)
+    out = np.zeros(NOUT)
+    v0 = np.zeros(NQ)
+    iap_w[:] = iap
+    if free_vref:
+        iap_w[IP_VREF] = vref0 + x[n_q + n_h] * v_scale
+    evaluate(q, v0, np.zeros(4), 0.0, xs[:NG], xs[NG:NG + 2 * NPRONY], np.zeros(NMC), True,
+             seat_state, mass, imass, jg, jl_w, ties, cps, opt, strands, mus, tissue, iap_w, seat,
+             acc, out, np.empty(NWORK))
+    for i in range(free.size):
+        r[i] = acc[free[i]] * mass[free[i]]
+    if free_vref:
+        r[free.size] = out[OUT_IAP] - p_target
+
+
+@njit(cache=True)
+def _residual_and_jacobian(x, h, q0, solve, n_h, free_vref, p_target, vref0, v_scale, xs, seat_state,
+                           free, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat):
+    """The residual at ``x`` and its Jacobian by central differences of steps ``h``: one call for
+    a whole Newton iteration (2 n + 1 force evaluations, no Python between them)."""
+    m = free.size + (1 if free_vref else 0)
+    n = x.size
+    f = np.zeros(m)
+    jac = np.zeros((m, n))
+    rp = np.zeros(m)
+    rm = np.zeros(m)
+    q = np.zeros(NQ)
+    jl_w = jl.copy()
+    iap_w = iap.copy()
+    _residual(x, q0, solve, n_h, free_vref, p_target, vref0, v_scale, xs, seat_state, free, mass,
+              imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, f, q, jl_w, iap_w)
+    xw = x.copy()
+    for c in range(n):
+        xw[c] = x[c] + h[c]
+        _residual(xw, q0, solve, n_h, free_vref, p_target, vref0, v_scale, xs, seat_state, free,
+                  mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, rp, q, jl_w,
+                  iap_w)
+        xw[c] = x[c] - h[c]
+        _residual(xw, q0, solve, n_h, free_vref, p_target, vref0, v_scale, xs, seat_state, free,
+                  mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, rm, q, jl_w,
+                  iap_w)
+        xw[c] = x[c]
+        for i in range(m):
+            jac[i, c] = (rp[i] - rm[i]) / (2.0 * h[c])
+    return f, jac
+
+
 def generalized_forces(model: Model, q: np.ndarray, jl: np.ndarray | None = None) -> np.ndarray:
     """Net generalized force (N, N, N m per body) at rest at positions ``q``; zero on fixed DOF."""
     return _forces(model, q, model.jl if jl is None else jl, model.iap)[0]
@@ -66,31 +128,29 @@ def stiffness_matrix(model: Model, q: np.ndarray, idx: np.ndarray | None = None,
     """Tangent stiffness -dF/dq on the DOF ``idx`` (default: the free DOF), central differences."""
     if idx is None:
         idx = np.flatnonzero(model.free > 0)
-    k = np.zeros((len(idx), len(idx)))
-    for c, i in enumerate(idx):
-        qp = q.copy()
-        qm = q.copy()
-        qp[i] += h
-        qm[i] -= h
-        k[:, c] = -(generalized_forces(model, qp)[idx] - generalized_forces(model, qm)[idx]) / (2 * h)
-    return k
+    idx = np.asarray(idx, dtype=np.int64)
+    _, jac = _residual_and_jacobian(q[idx].copy(), np.full(len(idx), h), q.copy(), idx, 0, False,
+                                    0.0, 0.0, 0.0, rest_states(model, q), model.seat_state(), idx,
+                                    *_arrays(model))
+    return -jac
 
 
-def _newton(residual, x: np.ndarray, lim: np.ndarray, tol: float, max_iter: int,
-            h: np.ndarray) -> np.ndarray:
+def _arrays(model: Model) -> tuple:
+    # the IAP array is passed even for the bare spine (None there): the kernel reads it only with
+    # the musculature
+    mass, imass, jg, _, ties, cps, opt, strands, mus, tissue, _, seat = model.arrays
+    return (mass, imass, jg, model.jl, ties, cps, opt, strands, mus, tissue, model.iap, seat)
+
+
+def _newton(iterate, x: np.ndarray, lim: np.ndarray, tol: float, max_iter: int) -> tuple:
+    """Newton's method; ``iterate(x)`` returns the residual and its Jacobian. Steps are scaled
+    down to at most ``lim`` per unknown. Returns the solution and the Jacobian there."""
     res = np.inf
     for _ in range(max_iter):
-        f = residual(x)
+        f, jac = iterate(x)
         res = float(np.max(np.abs(f)))
         if res < tol:
-            return x
-        jac = np.zeros((len(f), len(x)))
-        for c in range(len(x)):
-            xp = x.copy()
-            xm = x.copy()
-            xp[c] += h[c]
-            xm[c] -= h[c]
-            jac[:, c] = (residual(xp) - residual(xm)) / (2.0 * h[c])
+            return x, jac
         dx = -np.linalg.solve(jac, f)
         ratio = float(np.max(np.abs(dx) / lim))
         if ratio > 1.0:
@@ -167,19 +227,14 @@ def _solve(model: Model, hold_posture: bool, tol: float, max_iter: int,
             iap[IP_VREF] = model.iap[IP_VREF] + x[n_q + n_h] * v_scale
         return q, jl, iap
 
-    def residual(x):
-        q, jl, iap = unpack(x)
-        f, out = _forces(model, q, jl, iap)
-        r = f[free]
-        if free_vref:
-            r = np.append(r, out[OUT_IAP] - p_target)
-        return r
-
     x0 = np.concatenate([q0[solve], np.zeros(n_h), np.zeros(1 if free_vref else 0)])
     lim = np.concatenate([np.where(solve % 3 == 2, 0.035, 2e-3), np.full(n_h, 0.035),
                           np.full(1 if free_vref else 0, 5.0)])
     hstep = np.concatenate([np.full(n_q, 1e-9), np.full(n_h, 1e-9), np.full(1 if free_vref else 0, 1e-6)])
-    x = _newton(residual, x0, lim, tol, max_iter, hstep)
+    xs = rest_states(model, q0)
+    args = (q0, solve.astype(np.int64), n_h, free_vref, p_target, float(model.iap[IP_VREF]), v_scale, xs,
+            model.seat_state(), free.astype(np.int64)) + _arrays(model)
+    x, _ = _newton(lambda x: _residual_and_jacobian(x, hstep, *args), x0, lim, tol, max_iter)
     q, jl, iap = unpack(x)
     solved = dataclasses.replace(model, jl=jl, iap=iap)
     if len(free):
