@@ -22,14 +22,7 @@ from lumbar_fmu.pulses import parse_pulse
 from lumbar_fmu.simulate import TAIL, run
 from seats.parameters import KINDS
 
-
-def best(fn, repeat):
-    ts = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t)
-    return min(ts)
+from bench_core import best  # noqa: E402  (benchmarks/ is on sys.path when run as a script)
 
 
 def main() -> None:

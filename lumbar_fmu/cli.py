@@ -149,6 +149,71 @@ def cmd_compare_seats(a) -> int:
     return 0
 
 
+def _scheduler(a):
+    return "serial" if a.serial else a.scheduler
+
+
+def cmd_sensitivity(a) -> int:
+    from .sensitivity import sensitivity
+
+    r = sensitivity(a.cases, a.seed, experiment=a.experiment, out=a.out, scheduler=_scheduler(a),
+                    workers=a.workers, subject=a.subject, activation=a.activation, pulse=a.pulse,
+                    plots=not a.no_plots, progress=not a.json, chunk=a.chunk)
+    j = r.to_json()
+    if a.json:
+        print(json.dumps(j, indent=2, default=float))
+        return 0
+    run = j["run"]
+    print(f"sensitivity: {j['cases']} LHS cases (seed {a.seed}) of the {a.experiment} experiment, "
+          f"{run['cases_run']} run now ({run['cases_resumed']} found done) in {run['wall_s']:.1f} s on "
+          f"{run['workers']} worker(s); results in {a.out}")
+    for key in ("T12L1.Fz_peak", "L5S1.Fz_peak", "iap_peak"):
+        top = sorted(((abs(d[key]["r"]), name, d[key]) for name, d in j["correlations"].items()
+                      if d[key]["r"] == d[key]["r"]), key=lambda x: x[0], reverse=True)[:5]
+        print(f"{key} (metamodel R2 {j['metamodel'][key]['r2']:.3f}): " + ", ".join(
+            f"{name} r={d['r']:+.2f} [{d['ci'][0]:+.2f}, {d['ci'][1]:+.2f}]" for _, name, d in top))
+    for key, f in j["findings"].items():
+        print(f"study finding ({f['study']}): {'reproduced' if f['reproduced'] else 'not reproduced'}; "
+              f"leading here {', '.join(f['leading_variables'])}")
+    return 0
+
+
+def cmd_sweep(a) -> int:
+    from .sweep import sweep
+
+    table, info = sweep(a.spec, a.out, scheduler=_scheduler(a), workers=a.workers,
+                        plots=not a.no_plots, progress=not a.json, chunk=a.chunk)
+    if a.json:
+        print(json.dumps({"cases": info["cases"], "run": info, "out": a.out,
+                          "results": str(__import__("pathlib").Path(a.out) / "results.parquet")},
+                         indent=2, default=str))
+        return 0
+    print(f"sweep: {info['cases']} cases, {info['cases_run']} run now ({info['cases_resumed']} found done) in "
+          f"{info['wall_s']:.1f} s on {info['workers']} worker(s): {a.out}/results.parquet")
+    if info.get("plot"):
+        print(f"plot: {info['plot']}")
+    return 0
+
+
+def cmd_weibayes(a) -> int:
+    from .weibayes import analysis
+
+    j = analysis()
+    if a.json:
+        print(json.dumps(j, indent=2))
+        return 0
+    inc = j["incidence"]
+    print(f"convulsive therapy, thoracic/thoracolumbar fractures: men {inc['male']['fractured']}/"
+          f"{inc['male']['n']}, women {inc['female']['fractured']}/{inc['female']['n']} "
+          f"(lumbar fractures {inc['all']['lumbar_fractures']})")
+    rows = [[k, f"{c['shape']:.3f}", f"{c['scale_N']:.0f}", f"{c['ci95_N'][0]:.0f}-{c['ci95_N'][1]:.0f}",
+             f"{c['tetanic_T12L1_N']:.0f}", f"{c['seed_scale_N']:.0f}", f"{c['difference_pct']:+.1f} %"]
+            for k, c in j["curves"].items()]
+    print(_table(rows, ["curve", "shape", "scale (N)", "95 % CI", "tetanic F (N)", "seed (N)", "difference"]))
+    print(j["method"])
+    return 0
+
+
 def cmd_seats(a) -> int:
     from seats.parameters import KINDS, describe
 
@@ -336,6 +401,40 @@ def parser() -> argparse.ArgumentParser:
                     help="plot file (default compare_seats.png; '' for none)")
     cp.add_argument("--json", action="store_true")
     cp.set_defaults(func=cmd_compare_seats)
+
+    def _study_args(q):
+        q.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                       help="a running Dask scheduler (tcp://host:8786); default a LocalCluster here")
+        q.add_argument("--workers", type=int, default=None, help="LocalCluster workers (default: cores)")
+        q.add_argument("--serial", action="store_true", help="run in this process, without Dask")
+        q.add_argument("--chunk", type=int, default=None,
+                       help="cases per task and per Parquet part (default 100)")
+        q.add_argument("--no-plots", action="store_true")
+        q.add_argument("--json", action="store_true")
+
+    se = sub.add_parser("sensitivity", help="the study's Latin-hypercube sensitivity analysis")
+    se.add_argument("--cases", type=int, default=44, help="LHS cases (default 44, the study's)")
+    se.add_argument("--seed", type=int, default=1)
+    se.add_argument("--experiment", default="subfailure", choices=("subfailure", "seated"),
+                    help="subfailure: the potted spine, 3 mm, muscles and IAP (the study's); seated: "
+                         "the occupant on --pulse")
+    se.add_argument("--pulse", default="halfsine:10g:100ms", help="pulse of the seated experiment")
+    se.add_argument("--subject", default="M50", choices=SUBJECT_NAMES)
+    se.add_argument("--activation", default="relaxed", choices=("relaxed", "tensed", "relaxed-study",
+                                                                "tensed-study", "none"))
+    se.add_argument("--out", default="sensitivity", help="output folder (Parquet, plots, JSON)")
+    _study_args(se)
+    se.set_defaults(func=cmd_sensitivity)
+
+    sw = sub.add_parser("sweep", help="population and seat-design sweep from a TOML/YAML spec")
+    sw.add_argument("spec", help="the spec file (see examples/crash_seat_sweep.toml)")
+    sw.add_argument("--out", default="sweep", help="output folder (Parquet, plot, JSON)")
+    _study_args(sw)
+    sw.set_defaults(func=cmd_sweep)
+
+    wb = sub.add_parser("weibayes", help="the full-activation Weibayes risk curves (brief section 11)")
+    wb.add_argument("--json", action="store_true")
+    wb.set_defaults(func=cmd_weibayes)
     return p
 
 
@@ -351,6 +450,10 @@ def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
         return args.func(args)
+    except KeyboardInterrupt:
+        print(f"lumbar-fmu {args.command}: interrupted; finished parts are kept, run the same command "
+              "again to go on", file=sys.stderr)
+        return 130
     except (ValueError, FileNotFoundError, RuntimeError) as exc:
         print(f"lumbar-fmu {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -15,7 +15,7 @@ from . import constants as C
 from .equilibrium import rest_states, static_equilibrium
 from .integrator import advance, copy_state, max_compression, prime, track_update
 from .layout import (
-    ISEAT, IXS, NSEAT, TR_MIN_IAP, TR_PEAK_IAP,
+    ISEAT, IXS, NSEAT, TR_MIN_IAP, TR_PEAK_IAP, TR_MAX_FX, TR_MAX_MY, TR_MIN_FX, TR_MIN_FZ, TR_MIN_MY,
     IQ, IV, NOUT, NQ, NSTATE, NTRACK, OPT_ACCEL_INPUT, OPT_G, TR_PEAK_FX, TR_PEAK_FZ, TR_PEAK_MY,
     TR_MAX_COMPRESSION, NJ,
 )
@@ -90,6 +90,9 @@ class Simulation:
         track[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ] = -np.inf
         track[TR_PEAK_IAP] = -np.inf
         track[TR_MIN_IAP] = np.inf
+        for lo, hi in ((TR_MIN_FZ, np.inf), (TR_MAX_FX, -np.inf), (TR_MIN_FX, np.inf),
+                       (TR_MAX_MY, -np.inf), (TR_MIN_MY, np.inf)):
+            track[lo:lo + NJ] = hi
         track_update(track, out, 0.0, 0.0, 0.0)
         fresh = CoreState(0.0, y, track, acc, out)
         if getattr(self, "state", None) is None:

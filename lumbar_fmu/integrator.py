@@ -33,7 +33,8 @@ from .layout import (
     MP_TAU_ACT, MP_TAU_DEACT, MP_U, NG, NJ, NOUT, NPRONY, NQ, NWORK, OPT_MODE, OPT_SACRUM_Z0,
     OUT_COMPRESSION, OUT_DRI_X, OUT_ENERGY, OUT_FX, OUT_FZ, OUT_IAP, OUT_MY, SACRUM, TR_DRI_XMAX,
     TR_ENERGY, TR_ENERGY_AT_PEAK, TR_MAX_COMPRESSION, TR_MIN_IAP, TR_PEAK_FX, TR_PEAK_FZ,
-    TR_PEAK_IAP, TR_PEAK_MY, TR_T_FZ,
+    TR_PEAK_IAP, TR_PEAK_MY, TR_T_FZ, TR_MIN_FZ, TR_MAX_FX, TR_MIN_FX, TR_MAX_MY, TR_MIN_MY, TR_T_FX,
+    TR_T_MY, TR_TORSO_AZ, TR_T_TORSO, TR_PELVIS_AZ, OUT_TORSO_AZ, OUT_PELVIS_AZ,
 )
 from .tissue import prony_factors, update_tissue
 from seats.elements import stroke_update
@@ -49,12 +50,24 @@ def track_update(track, out, t, energy, dri_x):
             track[TR_T_FZ + j] = t
             if j == J_T12L1:
                 track[TR_ENERGY_AT_PEAK] = energy
+        if fz < track[TR_MIN_FZ + j]:
+            track[TR_MIN_FZ + j] = fz
         fx = out[OUT_FX + j]
         if abs(fx) > abs(track[TR_PEAK_FX + j]):
             track[TR_PEAK_FX + j] = fx
+            track[TR_T_FX + j] = t
+        if fx > track[TR_MAX_FX + j]:
+            track[TR_MAX_FX + j] = fx
+        if fx < track[TR_MIN_FX + j]:
+            track[TR_MIN_FX + j] = fx
         my = out[OUT_MY + j]
         if abs(my) > abs(track[TR_PEAK_MY + j]):
             track[TR_PEAK_MY + j] = my
+            track[TR_T_MY + j] = t
+        if my > track[TR_MAX_MY + j]:
+            track[TR_MAX_MY + j] = my
+        if my < track[TR_MIN_MY + j]:
+            track[TR_MIN_MY + j] = my
         c = out[OUT_COMPRESSION + j]
         if c > track[TR_MAX_COMPRESSION + j]:
             track[TR_MAX_COMPRESSION + j] = c
@@ -65,6 +78,13 @@ def track_update(track, out, t, energy, dri_x):
         track[TR_SEAT_FEL] = f
     if out[OUT_BOTTOM] > track[TR_BOTTOM]:
         track[TR_BOTTOM] = out[OUT_BOTTOM]
+    a = out[OUT_TORSO_AZ]
+    if abs(a) > abs(track[TR_TORSO_AZ]):
+        track[TR_TORSO_AZ] = a
+        track[TR_T_TORSO] = t
+    a = out[OUT_PELVIS_AZ]
+    if abs(a) > abs(track[TR_PELVIS_AZ]):
+        track[TR_PELVIS_AZ] = a
     p = out[OUT_IAP]
     if p > track[TR_PEAK_IAP]:
         track[TR_PEAK_IAP] = p

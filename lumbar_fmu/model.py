@@ -78,6 +78,20 @@ class MuscleParameters:
 
 
 @dataclass(frozen=True)
+class BodyParameters:
+    """Body mass and geometry knobs of the sensitivity study (brief section 10): offsets of the
+    vertebral CGs in X (m, anterior positive; ``cg_dx`` per body Sacrum, L5 ... L1, T12, T11: the
+    bone's mass point moves, the joints and attachments stay), of the upper torso CG (m), and scale
+    factors on the vertebral masses and pitch inertias."""
+
+    cg_dx: tuple = (0.0,) * 8
+    torso_dx: float = 0.0
+    torso_dz: float = 0.0
+    vmass_sf: float = 1.0
+    inert_sf: float = 1.0
+
+
+@dataclass(frozen=True)
 class Model:
     """Flat arrays of one assembled model. Kernels take these arrays, never this object."""
 
@@ -225,9 +239,10 @@ def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated"
                 joints: JointParameters = JointParameters(), muscles: bool = False,
                 iap: bool = False, activation=None,
                 muscle_params: MuscleParameters = MuscleParameters(), seat: str = "rigid",
-                seat_params: dict | None = None) -> Model:
+                seat_params: dict | None = None, body: BodyParameters = BodyParameters()) -> Model:
     """Assemble the model arrays for ``subject`` under ``boundary`` (``seated``, ``potted`` or
     ``standing``). ``activation``: the 11 target activations (0-1) when ``muscles`` is on.
+    ``joints``, ``muscle_params``, ``body``: the tunable parameters (defaults: the constants).
     ``seat`` (seated only): the seat the occupant sits on (``seats``: rigid, cushion, stroking,
     suspension) with ``seat_params`` overriding its parameters; the driver is then the floor."""
     subject = get_subject(subject)
@@ -248,8 +263,9 @@ def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated"
 
     bodies: dict[int, tuple[float, np.ndarray, float]] = {}
     for b, name in enumerate(BODY_NAMES[:8]):
-        bodies[b] = (vert[name][0], bone[name], vert[name][1])
-    torso_pos = np.array([C.TORSO_X, C.TORSO_Z]) * s
+        m_v, i_v = vert[name]
+        bodies[b] = (m_v * body.vmass_sf, bone[name] + np.array([body.cg_dx[b], 0.0]), i_v * body.inert_sf)
+    torso_pos = np.array([C.TORSO_X, C.TORSO_Z]) * s + np.array([body.torso_dx, body.torso_dz])
     if seated or standing:
         mr = subject.mass
         pelvis = (C.PELVIS_MASS * mr, np.array([C.PELVIS_X, C.PELVIS_Z]) * s,

@@ -16,7 +16,7 @@ import numpy as np
 
 from . import constants as C
 from .activation import ActivationError, activation_targets, state_label
-from .model import JointParameters, Model, MuscleParameters, build_model
+from .model import BodyParameters, JointParameters, Model, MuscleParameters, build_model
 from .subjects import get_subject
 
 DEFAULT_ACTIVATION = "relaxed"
@@ -47,8 +47,8 @@ class Occupant:
     def model(self, boundary: str = "seated", *, gravity: float = C.GRAVITY,
               accelerometer_input: bool = False, joints: JointParameters = JointParameters(),
               muscle_params: MuscleParameters = MuscleParameters(), seat: str = "rigid",
-              seat_params: dict | None = None) -> Model:
+              seat_params: dict | None = None, body: BodyParameters = BodyParameters()) -> Model:
         return build_model(get_subject(self.subject), boundary, gravity=gravity,
                            accelerometer_input=accelerometer_input, joints=joints,
                            muscles=self.muscles, iap=self.iap, activation=self.targets(),
-                           muscle_params=muscle_params, seat=seat, seat_params=seat_params)
+                           muscle_params=muscle_params, seat=seat, seat_params=seat_params, body=body)

@@ -19,6 +19,16 @@ def _figure():
     return plt
 
 
+def _save(fig, path, dpi: int = 120) -> Path:
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
 def plot_loads_and_risk(time, fz, subject: str, peak: float, title: str, path, extra_lines=None,
                         input_trace=None) -> Path:
     """Axial force histories per joint (left) and the subject's T12/L1 Weibull curve (right)."""
@@ -51,11 +61,7 @@ def plot_loads_and_risk(time, fz, subject: str, peak: float, title: str, path, e
     ax2.set_ylim(0, 1)
     ax2.grid(alpha=0.3)
     ax2.legend(fontsize=8, loc="lower right")
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path, 120)
 
 
 def plot_run(result, path) -> Path:
@@ -118,8 +124,58 @@ def plot_seat_comparison(comp, path) -> Path:
         ax.grid(alpha=0.3, axis="y")
         if key == "DRIz":
             ax.axhline(C.DRI_5PCT, color="crimson", ls=":", lw=1)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, path, 120)
+
+
+def plot_tornado(correlations: dict, response: str, path, title: str = "") -> Path:
+    """Tornado plot of the Pearson correlations of ``response`` with each variable, sorted by
+    magnitude, with their 95 % confidence intervals."""
+    plt = _figure()
+    rows = [(name, d[response]["r"], d[response]["ci"]) for name, d in correlations.items()
+            if response in d and np.isfinite(d[response]["r"])]
+    rows.sort(key=lambda r: abs(r[1]))
+    fig, ax = plt.subplots(figsize=(7, 0.28 * len(rows) + 1.4))
+    y = np.arange(len(rows))
+    r = np.array([row[1] for row in rows])
+    lo = np.array([row[2][0] for row in rows])
+    hi = np.array([row[2][1] for row in rows])
+    ax.barh(y, r, color=np.where(r >= 0, "tab:red", "tab:blue"), alpha=0.8)
+    ax.errorbar(r, y, xerr=[r - lo, hi - r], fmt="none", ecolor="k", lw=0.8, capsize=2)
+    ax.set_yticks(y, [row[0] for row in rows], fontsize=8)
+    ax.axvline(0.0, color="k", lw=0.8)
+    ax.set_xlim(-1, 1)
+    ax.set_xlabel("Pearson correlation coefficient (95 % CI)")
+    ax.set_title(f"{response}" + (f" - {title}" if title else ""), fontsize=10)
+    ax.grid(alpha=0.3, axis="x")
+    return _save(fig, path, 110)
+
+
+def plot_sweep_risk(table, x: str, path, title: str = "") -> Path:
+    """T12/L1 fracture risk against pulse severity ``x``: one panel per subject, one line per seat
+    (and seat parameters), line style per activation state."""
+    plt = _figure()
+    subjects = list(dict.fromkeys(table["subject"]))
+    fig, axes = plt.subplots(1, len(subjects), figsize=(4.6 * len(subjects), 4), squeeze=False,
+                             sharey=True)
+    seat_cols = [c for c in table.columns if c.startswith("seat.")]
+    styles = ["-", "--", ":", "-."]
+    acts = list(dict.fromkeys(table["activation"].astype(str)))
+    colors = plt.get_cmap("tab10")
+    group_cols = ["seat"] + seat_cols
+    for ax, subj in zip(axes[0], subjects):
+        sub = table[table["subject"] == subj]
+        labels = {}
+        for key, grp in sub.groupby(group_cols + ["activation"], dropna=False, sort=False):
+            design = key[:-1]
+            lab = ", ".join(f"{c.split('.', 1)[-1]}={v:g}" if isinstance(v, float) else str(v)
+                            for c, v in zip(group_cols, design) if not (isinstance(v, float) and v != v))
+            ci = labels.setdefault(lab, len(labels))
+            g = grp.sort_values(x)
+            ax.plot(g[x], 100 * g["risk_T12L1"], styles[acts.index(str(key[-1])) % 4], marker="o", ms=3,
+                    color=colors(ci % 10), label=f"{lab}, {key[-1]}")
+        ax.set_title(f"{subj}" + (f" - {title}" if title else ""), fontsize=10)
+        ax.set_xlabel(x)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0][0].set_ylabel("T12/L1 fracture risk (%)")
+    return _save(fig, path, 110)

@@ -15,6 +15,8 @@ A subject is a set of scale factors against the M50 model, read from ``subject_s
 """
 from __future__ import annotations
 
+from functools import lru_cache
+
 from dataclasses import dataclass, field
 
 from .data import read_table
@@ -67,6 +69,7 @@ def _per_joint(rows, group: str, subject: str) -> dict[str, float]:
     return {j: vals[j] for j in JOINT_NAMES}
 
 
+@lru_cache(maxsize=None)
 def _build(name: str) -> Subject:
     rows = read_table("subject_scaling")
     meta = {r["subject"]: r for r in read_table("subjects")}[name]

@@ -1,0 +1,84 @@
+"""The sensitivity study's 28 variables (brief section 10, ``data/sensitivity_ranges.csv``) and
+how each one sets the model's parameters.
+
+Every variable's value is an absolute value in the table's units (a CG position in m, a scale
+factor, a stress in Pa); ``model_parameters`` turns a set of values into the ``JointParameters``,
+``MuscleParameters`` and ``BodyParameters`` that ``build_model`` takes. The table's nominal values
+are this model's defaults (checked by the tests), so the nominal case is the default model.
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+from . import constants as C
+from .data import read_table
+from .layout import BODY_NAMES
+from .model import BodyParameters, JointParameters, MuscleParameters
+
+
+@dataclass(frozen=True)
+class StudyVariable:
+    name: str
+    category: str
+    description: str
+    nominal: float
+    low: float
+    high: float
+    source: str
+
+
+def study_variables() -> tuple[StudyVariable, ...]:
+    """The 28 variables with their nominal values and +/-1 SD ranges."""
+    return tuple(StudyVariable(r["variable"], r["category"], r["description"], float(r["nominal"]),
+                               float(r["min"]), float(r["max"]), r["source"])
+                 for r in read_table("sensitivity_ranges"))
+
+
+#: variable -> (parameter set, field); the CG variables move one body (see BodyParameters)
+_JOINTS = {"ComSF": "com_sf", "BendSF": "bend_sf", "ShearSF": "shear_sf", "DMPtSF": "dmpt_sf",
+           "DMPrSF": "dmpr_sf"}
+_MUSCLES = {"PCSASF": "pcsa_sf", "edotmax": "edotmax", "fvml": "fvml", "fvsh": "fvsh", "sk": "sk",
+            "PassStiffSF": "pass_stiff_sf", "ELR": "elr_sf", "IAPinit": "iap_baseline"}
+_CG = {"CGL5": "L5", "CGL4": "L4", "CGL3": "L3", "CGL2": "L2", "CGL1": "L1", "CGT12": "T12",
+       "CGT11": "T11"}
+#: the table gives the maximum isometric stress in Pa; the model scales its SIGMA_MAX
+_ISOSTRESS = "IsostressSF"
+
+
+def model_parameters(values: dict[str, float]) -> tuple[JointParameters, MuscleParameters,
+                                                          BodyParameters]:
+    """Parameter sets for the study-variable ``values`` (any subset; the rest stay nominal)."""
+    table = {v.name: v for v in study_variables()}
+    unknown = sorted(set(values) - set(table))
+    if unknown:
+        raise ValueError(f"unknown study variable(s) {', '.join(unknown)}: accepted {', '.join(table)}")
+    joints: dict = {}
+    muscles: dict = {}
+    cg_dx = [0.0] * 8
+    body: dict = {}
+    disp = [1.0, 1.0, 1.0]
+    for name, value in values.items():
+        value = float(value)
+        if name in _JOINTS:
+            joints[_JOINTS[name]] = value
+        elif name in _MUSCLES:
+            muscles[_MUSCLES[name]] = value
+        elif name == _ISOSTRESS:
+            muscles["isostress_sf"] = value / C.SIGMA_MAX
+        elif name in _CG:
+            cg_dx[BODY_NAMES.index(_CG[name])] = value - table[name].nominal
+        elif name in ("dispSFx", "dispSFy", "dispSFz"):
+            disp["xyz".index(name[-1])] = value
+        elif name == "torsox":
+            body["torso_dx"] = value
+        elif name == "torsoz":
+            body["torso_dz"] = value
+        elif name == "VmassSF":
+            body["vmass_sf"] = value
+        elif name == "InertSF":
+            body["inert_sf"] = value
+    muscles["disp_sf"] = tuple(disp)
+    return (dataclasses.replace(JointParameters(), **joints),
+            dataclasses.replace(MuscleParameters(), **muscles),
+            dataclasses.replace(BodyParameters(), cg_dx=tuple(cg_dx), **body))
