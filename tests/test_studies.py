@@ -102,11 +102,14 @@ def test_batch_case_equals_the_single_run_api():
     b = run_case(case)
     r = run("halfsine:12g:100ms", subject="F50", seat="stroking", seat_params={"limit_load_g": 12.0},
             duration=0.2)
+    # the same equations and step: equal up to floating-point rounding (the batch's shared input
+    # array is read-only, for which Numba compiles its own specialisation)
     for j in ("T12L1", "L5S1"):
-        assert b[f"{j}.Fz_peak"] == r.peak[j]["Fz"]
+        assert b[f"{j}.Fz_peak"] == pytest.approx(r.peak[j]["Fz"], rel=1e-12)
         assert b[f"{j}.t_Fz"] == r.peak[j]["t_Fz"]
-        assert b[f"{j}.Fx_peak"] == r.peak[j]["Fx"]
-    assert b["risk_T12L1"] == r.risk_t12l1 and b["DRIz"] == r.driz
+        assert b[f"{j}.Fx_peak"] == pytest.approx(r.peak[j]["Fx"], rel=1e-12)
+    assert b["risk_T12L1"] == pytest.approx(r.risk_t12l1, rel=1e-11)
+    assert b["DRIz"] == pytest.approx(r.driz, rel=1e-12)
     assert b["seat_stroke_m"] == pytest.approx(r.to_json()["seat"]["stroke_used_m"], rel=1e-12)
     assert b["T12L1.Fz_min"] == pytest.approx(float(np.min(r.joint("T12L1", "Fz"))), rel=1e-12)
     # a cached simulation reused for the same model gives the same answer bit for bit
