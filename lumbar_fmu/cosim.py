@@ -22,7 +22,7 @@ import numpy as np
 from .layout import CONTRACT_JOINTS, OUT_SEAT_FZ
 from .options import DEFAULT_ACTIVATION, Occupant
 from .pulses import Pulse, parse_pulse
-from .risk import faa_lumbar, named_curves, weibull
+from .risk import faa_lumbar, risk_summary
 from .simulate import TAIL
 from .subjects import get_subject
 
@@ -87,9 +87,7 @@ class CosimResult:
             "pulse": self.pulse.describe(),
             "duration_s": float(self.time[-1]),
             "peak": self.peak,
-            "risk": {"T12L1": float(o["risk.T12L1"][-1]), "T12L1_Fz_peak": t12,
-                     "curves_at_peak": {n: float(weibull(t12, k, sc))
-                                        for n, (k, sc) in named_curves().items()}},
+            "risk": risk_summary(o["risk.T12L1"][-1], t12),
             "DRIz": float(o["DRIz"][-1]),
             "lumbar_load_peak": lumbar,
             "faa_25_562_lumbar": faa_lumbar(lumbar),

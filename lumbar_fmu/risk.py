@@ -78,3 +78,10 @@ def faa_lumbar(load_peak: float) -> dict:
     return {"limit_N": C.FAA_LUMBAR_LIMIT, "peak_N": float(load_peak),
             "pass": bool(load_peak <= C.FAA_LUMBAR_LIMIT),
             "margin_N": float(C.FAA_LUMBAR_LIMIT - load_peak)}
+
+
+def risk_summary(risk: float, t12l1_peak: float) -> dict:
+    """The ``risk`` block of the JSON outputs: the subject's T12/L1 risk, the peak that produced
+    it, and each named curve of ``risk_weibull.csv`` at that peak."""
+    return {"T12L1": float(risk), "T12L1_Fz_peak": float(t12l1_peak),
+            "curves_at_peak": {n: float(weibull(t12l1_peak, k, sc)) for n, (k, sc) in named_curves().items()}}

@@ -22,7 +22,7 @@ from .layout import (
 )
 from .options import DEFAULT_ACTIVATION, Occupant
 from .pulses import Pulse, PulseError, parse_pulse
-from .risk import driz_from_peak, faa_lumbar, named_curves, t12l1_risk, weibull
+from .risk import driz_from_peak, faa_lumbar, risk_summary, t12l1_risk
 from .subjects import get_subject
 
 #: Time a run lasts beyond the pulse, so that late peaks are caught (fmu-interface.md).
@@ -118,7 +118,6 @@ class RunResult:
         static = {n: {"Fz": float(self.static[OUT_FZ + JOINT_NAMES.index(n)]),
                       "Fx": float(self.static[OUT_FX + JOINT_NAMES.index(n)]),
                       "My": float(self.static[OUT_MY + JOINT_NAMES.index(n)])} for n in CONTRACT_JOINTS}
-        curves = {name: float(weibull(self.t12l1_peak, k, s)) for name, (k, s) in named_curves().items()}
         return {
             "subject": self.subject,
             "activation": self.activation,
@@ -127,8 +126,7 @@ class RunResult:
             "dt_s": self.dt,
             "peak": self.peak,
             "static": static,
-            "risk": {"T12L1": self.risk_t12l1, "T12L1_Fz_peak": self.t12l1_peak,
-                     "curves_at_peak": curves},
+            "risk": risk_summary(self.risk_t12l1, self.t12l1_peak),
             "DRIz": self.driz,
             "DRIz_limits": {"5pct_risk": C.DRI_5PCT, "AEP-55": C.DRI_AEP55_LIMIT},
             "lumbar_load_peak": self.lumbar_load_peak,
