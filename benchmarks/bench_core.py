@@ -11,12 +11,12 @@ import time
 
 import numpy as np
 
-from lumbar_fmu import constants as C
-from lumbar_fmu.core import Simulation
-from lumbar_fmu.experiments import sacral_acceleration
-from lumbar_fmu.options import Occupant
-from lumbar_fmu.pulses import parse_pulse
-from lumbar_fmu.reference import integrate
+from lumbar_fmu.experiments.potted import sacral_acceleration
+from lumbar_fmu.experiments.pulses import parse_pulse
+from lumbar_fmu.model.occupant import Occupant
+from lumbar_fmu.parameters import constants as C
+from lumbar_fmu.solve.reference import integrate
+from lumbar_fmu.solve.simulation import Simulation
 
 PULSE = "halfsine:10g:100ms"
 DURATION = 0.200

@@ -49,8 +49,8 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--fmu", default=None)
     a = ap.parse_args()
-    from lumbar_fmu.fmu_build import build_lumbar_spine
-    from lumbar_fmu.fmu_run import simulate_pulse
+    from lumbar_fmu.fmi.build import build_lumbar_spine
+    from lumbar_fmu.fmi.fmpy_run import simulate_pulse
 
     tmp = Path(tempfile.mkdtemp(prefix="bench_fmu_"))
     fmu = Path(a.fmu) if a.fmu else build_lumbar_spine(tmp)
@@ -86,8 +86,8 @@ def main() -> None:
     f.setupExperiment(startTime=0.0)
     f.enterInitializationMode()
     f.exitInitializationMode()
-    from lumbar_fmu.core import Simulation
-    from lumbar_fmu.options import Occupant
+    from lumbar_fmu.model.occupant import Occupant
+    from lumbar_fmu.solve.simulation import Simulation
 
     sim = Simulation(Occupant("M50", "relaxed").model("seated"))  # the FMU's default occupant
     sim.advance_hold(1e-3, 10.0, 0.0)
@@ -96,13 +96,13 @@ def main() -> None:
     for h in (1e-3, 1e-4):
         n = int(0.3 / h)
         t0 = time.perf_counter()
-        for k in range(n):
+        for _ in range(n):
             f.setReal([vr["seat.az"]], [10.0])
             f.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             t += h
         fmu_w = (time.perf_counter() - t0) / n
         t0 = time.perf_counter()
-        for k in range(n):
+        for _ in range(n):
             sim.advance_hold(h, 10.0, 0.0)
         core_w = (time.perf_counter() - t0) / n
         print(f"  per doStep at {h * 1e3:g} ms: {fmu_w * 1e6:.1f} us through FMI "

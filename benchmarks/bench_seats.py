@@ -13,16 +13,16 @@ import tempfile
 import time
 
 import numpy as np
+from bench_core import best
 
-from lumbar_fmu.core import Simulation
-from lumbar_fmu.cosim import DEFAULT_STEP, cosim
-from lumbar_fmu.fmu_build import build_all
-from lumbar_fmu.options import Occupant
-from lumbar_fmu.pulses import parse_pulse
-from lumbar_fmu.simulate import TAIL, run
+from lumbar_fmu.experiments.pulses import parse_pulse
+from lumbar_fmu.experiments.seated import run
+from lumbar_fmu.fmi.build import build_all
+from lumbar_fmu.fmi.cosim import COSIM_STEP, cosim
+from lumbar_fmu.model.occupant import Occupant
+from lumbar_fmu.parameters.constants import RUN_TAIL as TAIL
+from lumbar_fmu.solve.simulation import Simulation
 from seats.parameters import KINDS
-
-from bench_core import best  # noqa: E402  (benchmarks/ is on sys.path when run as a script)
 
 
 def main() -> None:
@@ -71,9 +71,9 @@ def main() -> None:
               f"{duration / t_run:6.1f}  {t_cos:12.2f}  {duration / t_cos:5.2f}  {t_nest:15.2f}  "
               f"{duration / t_nest:5.2f}")
         del c
-    print(f"libcosim: communication step {DEFAULT_STEP * 1e6:.0f} us, wall time including FMU "
+    print(f"libcosim: communication step {COSIM_STEP * 1e6:.0f} us, wall time including FMU "
           "instantiation and initialisation; nested FMU: fmpy, 1 ms host step (the container steps "
-          f"its FMUs every {DEFAULT_STEP * 1e6:.0f} us), including instantiation")
+          f"its FMUs every {COSIM_STEP * 1e6:.0f} us), including instantiation")
 
 
 if __name__ == "__main__":

@@ -24,7 +24,7 @@ import shutil
 import tempfile
 import time
 
-from lumbar_fmu.cluster import execute
+from lumbar_fmu.studies.execution import execute
 
 
 def sweep_cases(n: int) -> list[dict]:
@@ -35,7 +35,7 @@ def sweep_cases(n: int) -> list[dict]:
 
 
 def sensitivity_cases(n: int) -> list[dict]:
-    from lumbar_fmu.sensitivity import sensitivity_cases as study
+    from lumbar_fmu.studies.sensitivity import sensitivity_cases as study
 
     return study(n, 1, "subfailure", subject="M50", activation="relaxed", muscles=True, iap=True)
 

@@ -44,7 +44,7 @@ def import_packages(entry_file):
     try:
         sys.path[:] = [p for p in sys.path if os.path.abspath(p or ".") != here]
         import lumbar_fmu
-        import seats  # noqa: F401
+        import seats
 
         if bundled is None or getattr(lumbar_fmu, "__version__", None) == bundled:
             return lumbar_fmu, "installed"
@@ -55,7 +55,7 @@ def import_packages(entry_file):
     for name in [m for m in sys.modules if m.split(".")[0] in PACKAGES]:
         del sys.modules[name]
     sys.path.insert(0, here)
-    import lumbar_fmu  # noqa: F811
-    import seats  # noqa: F401,F811
+    import lumbar_fmu
+    import seats  # noqa: F401
 
     return lumbar_fmu, "bundled"

@@ -1,9 +1,10 @@
 """Build logic of the FMUs: stage the package, run pythonfmu, post-process modelDescription.xml.
 
 pythonfmu 0.7 writes no units, no InitialUnknowns, no min/max and no DefaultExperiment, so its FMUs
-fail ``fmpy validate``. ``finish_model_description`` adds them from the package's variable table
-(``lumbar_fmu.interface``), and ``build_lumbar_spine`` checks the result with
-``fmpy.validation.validate_fmu``: a build that does not validate with zero messages fails.
+fail ``fmpy validate``. ``finish_model_description`` adds them from the package's variable tables
+(``lumbar_fmu.fmi.variables``), and every build is checked with ``fmpy.validation.validate_fmu``:
+a build that does not validate with zero messages fails. Every FMU's entry script comes from the
+one template ``ENTRY``.
 """
 from __future__ import annotations
 
@@ -14,14 +15,12 @@ from pathlib import Path
 from xml.dom.minidom import parseString
 from xml.etree import ElementTree as ET
 
+from lumbar_fmu.errors import BuildError
+
 HERE = Path(__file__).resolve().parent
 
 #: Python packages the FMU needs at run time (for ``pythonfmu deploy``): resources/requirements.txt.
 RUNTIME_REQUIREMENTS = ("numpy>=1.26", "scipy>=1.11", "numba>=0.59")
-
-
-class BuildError(RuntimeError):
-    """The FMU could not be built or does not validate."""
 
 
 def _stage_packages(dest: Path) -> list[Path]:
@@ -47,7 +46,7 @@ def finish_model_description(fmu: Path, variables, generation_tool: str,
                              default_experiment: dict) -> None:
     """Rewrite ``modelDescription.xml`` of ``fmu`` so that it validates cleanly.
 
-    ``variables`` is the FMU's variable table (``lumbar_fmu.interface.Variable`` rows). Adds
+    ``variables`` is the FMU's variable table (``lumbar_fmu.fmi.variables.Variable`` rows). Adds
     UnitDefinitions, a unit on every Real, descriptions, min/max, ModelStructure/InitialUnknowns, a
     DefaultExperiment and the generation tool.
     """
@@ -114,7 +113,7 @@ def _write_model_description(fmu: Path, entries: dict, root) -> None:
 def _unit_definitions(root, used) -> None:
     """(Re)write UnitDefinitions for the unit names ``used``, right after CoSimulation (FMI 2.0
     element order)."""
-    from lumbar_fmu.interface import UNITS
+    from lumbar_fmu.fmi.variables import UNITS
 
     for old in root.findall("UnitDefinitions"):
         root.remove(old)
@@ -133,11 +132,33 @@ def validate(fmu: Path) -> list[str]:
     return list(validate_fmu(str(fmu)))
 
 
-def build_fmu(script: Path, out_dir: Path, variables, default_experiment: dict,
-              extra_files: dict[str, str] | None = None) -> Path:
-    """Build one FMU from an entry ``script`` with the package bundled, then finish and validate it."""
-    from pythonfmu.builder import FmuBuilder
+#: the entry script of every FMU (unique module and class names: two FMUs whose entry scripts
+#: share a module name cannot load in one process). Thin on purpose: the model, its Numba kernels,
+#: its FMI behaviour and its variable table live in the packages it imports (Numba kernels defined
+#: here would segfault the host at fmi2Instantiate).
+ENTRY = '''"""FMU entry script of {model}.fmu: {description} (pythonfmu 0.7, FMI 2.0 co-simulation).
+Written by build/fmu_build.py; the FMU carries a copy of the packages in its resources."""
+from lumbar_fmu_bootstrap import import_packages, pin_globals
+
+pin_globals(globals())  # pythonfmu 0.7 over-releases this dict: see lumbar_fmu_bootstrap
+_pkg, _SOURCE = import_packages(__file__)
+
+from lumbar_fmu.fmi.pythonfmu_adapter import GuardedSlave  # noqa: E402
+from {core_module} import {core_expr}  # noqa: E402
+
+
+class {model}(GuardedSlave):
+    description = {description!r}
+    core_class = {core_value}
+'''
+
+
+def build_fmu(model: str, description: str, core: tuple[str, str, str], out_dir: Path, variables,
+              default_experiment: dict, extra_files: dict[str, str] | None = None) -> Path:
+    """Build FMU ``model`` with the package bundled, then finish and validate it. ``core``: the
+    module, import and expression of its ``FmuMachine`` class."""
     from pythonfmu import __version__ as pythonfmu_version
+    from pythonfmu.builder import FmuBuilder
 
     import lumbar_fmu
 
@@ -145,16 +166,18 @@ def build_fmu(script: Path, out_dir: Path, variables, default_experiment: dict,
     out_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="lumbar_fmu_build_") as tmp:
         tmp = Path(tmp)
-        staged_script = tmp / script.name
-        shutil.copy2(script, staged_script)
+        script = tmp / f"{model.lower()}_fmu.py"
+        module, imported, value = core
+        script.write_text(ENTRY.format(model=model, description=description, core_module=module,
+                                       core_expr=imported, core_value=value), encoding="utf-8")
         req = tmp / "requirements.txt"
         req.write_text("\n".join(RUNTIME_REQUIREMENTS) + "\n", encoding="utf-8")
         files = _stage_packages(tmp) + [req]
         for name, text in (extra_files or {}).items():
-            p = tmp / name
-            p.write_text(text, encoding="utf-8")
-            files.append(p)
-        fmu = FmuBuilder.build_FMU(staged_script, dest=out_dir, project_files=files,
+            f = tmp / name
+            f.write_text(text, encoding="utf-8")
+            files.append(f)
+        fmu = FmuBuilder.build_FMU(script, dest=out_dir, project_files=files,
                                    canGetAndSetFMUstate=True, canSerializeFMUstate=True)
     fmu = Path(fmu)
     finish_model_description(fmu, variables,
@@ -168,103 +191,54 @@ def build_fmu(script: Path, out_dir: Path, variables, default_experiment: dict,
 
 def build_lumbar_spine(out_dir) -> Path:
     """Write ``LumbarSpine.fmu`` into ``out_dir``."""
-    from lumbar_fmu.interface import lumbar_spine_variables
+    from lumbar_fmu.fmi.variables import lumbar_spine_variables
 
-    return build_fmu(HERE / "lumbar_spine_fmu.py", Path(out_dir), lumbar_spine_variables(),
+    return build_fmu("LumbarSpine", "Planar lumbar spine occupant model for vertical impact "
+                     "(T11-sacrum, seven viscoelastic joints): seat-pan acceleration in, joint loads "
+                     "and injury risk out", ("lumbar_fmu.fmi.occupant", "OccupantFmuCore",
+                                             "OccupantFmuCore"),
+                     Path(out_dir), lumbar_spine_variables(),
                      {"startTime": 0.0, "stopTime": 0.3, "stepSize": 0.001})
 
 
-#: entry script of a seat FMU, one per seat kind (unique module and class names: two FMUs whose
-#: entry scripts share a module name cannot load in one process). Thin on purpose: see
-#: lumbar_spine_fmu.py.
-SEAT_ENTRY = '''"""FMU entry script of {model}.fmu: the {kind} seat (seats.parameters), floor acceleration and
-occupant force in, seat-pan motion out (pythonfmu 0.7, FMI 2.0 co-simulation). Written by
-build/fmu_build.py."""
-from lumbar_fmu_bootstrap import import_packages, pin_globals
-
-pin_globals(globals())  # pythonfmu 0.7 over-releases this dict: see lumbar_fmu_bootstrap
-_pkg, _SOURCE = import_packages(__file__)
-
-from lumbar_fmu.pythonfmu_slave import GuardedSlave  # noqa: E402
-from seats.fmu_slave import SeatFmuCore  # noqa: E402
-
-
-class {model}(GuardedSlave):
-    description = "{kind} seat: floor acceleration and occupant force in, seat-pan motion out"
-    core_class = SeatFmuCore
-
-    @classmethod
-    def make_core(cls, log):
-        return SeatFmuCore("{kind}", log)
-'''
-
-
 def build_seat(kind: str, out_dir) -> Path:
-    """Write the seat FMU of ``kind`` (``seats.interface.MODEL_IDENTIFIERS``) into ``out_dir``."""
-    from seats.interface import MODEL_IDENTIFIERS, seat_variables
+    """Write the seat FMU of ``kind`` (``lumbar_fmu.fmi.variables.MODEL_IDENTIFIERS``) into ``out_dir``."""
+    from lumbar_fmu.fmi.structure import COSIM_STEP
+    from lumbar_fmu.fmi.variables import MODEL_IDENTIFIERS, seat_variables
 
-    with tempfile.TemporaryDirectory(prefix="lumbar_fmu_seat_") as tmp:
-        script = Path(tmp) / f"seat_{kind}_fmu.py"
-        script.write_text(SEAT_ENTRY.format(model=MODEL_IDENTIFIERS[kind], kind=kind), encoding="utf-8")
-        return build_fmu(script, Path(out_dir), seat_variables(kind),
-                         {"startTime": 0.0, "stopTime": 0.3, "stepSize": 1e-4})
+    return build_fmu(MODEL_IDENTIFIERS[kind], f"{kind} seat: floor acceleration and occupant force in, "
+                     "seat-pan motion out", ("lumbar_fmu.fmi.seat", "seat_core", f"seat_core({kind!r})"),
+                     Path(out_dir), seat_variables(kind),
+                     {"startTime": 0.0, "stopTime": 0.3, "stepSize": COSIM_STEP})
 
 
-def build_all(out_dir) -> list[Path]:
+def build_all(out_dir, progress=None) -> list[Path]:
     """Every FMU of the project: LumbarSpine.fmu, the seat FMUs, for each seat the OSP system
-    structure that couples it to LumbarSpine.fmu (``cosim/<seat>/OspSystemStructure.xml``), and the
-    nested FMUs of seat plus occupant (``LumbarSpine<Seat>.fmu``)."""
+    structure that couples it to LumbarSpine.fmu (``cosim/<seat>/OspSystemStructure.xml``), and,
+    with fmu-manipulation-toolbox installed (the ``cosim`` extra), the nested FMUs of seat plus
+    occupant (``LumbarSpine<Seat>.fmu``). ``progress(message)`` is told of each step."""
+    import importlib.util
+
+    from lumbar_fmu.fmi.structure import seat_occupant
     from seats.parameters import KINDS
 
+    say = progress or (lambda message: None)
     out_dir = Path(out_dir)
-    fmus = [build_lumbar_spine(out_dir)] + [build_seat(k, out_dir) for k in KINDS]
+    say("LumbarSpine.fmu")
+    paths = [build_lumbar_spine(out_dir)]
     for k in KINDS:
-        write_osp_structure(k, out_dir)
-    fmus += [build_nested(k, out_dir) for k in KINDS]
-    return fmus
-
-
-# -- coupling files ------------------------------------------------------------------------------
-#: recommended communication step of the seat-occupant co-simulation (s): see README, "Seats"
-COSIM_STEP = 1e-4
-
-
-def write_osp_structure(kind: str, out_dir, step: float = COSIM_STEP) -> Path:
-    """Write ``cosim/<kind>/OspSystemStructure.xml`` under ``out_dir``: the seat FMU of ``kind`` and
-    LumbarSpine.fmu (both in ``out_dir``) with seat.az -> seat.az and seat.Fz -> occupant.Fz.
-    The floor acceleration (the seat's floor.az) is the system's free input."""
-    from seats.interface import MODEL_IDENTIFIERS
-
-    seat = MODEL_IDENTIFIERS[kind]
-    folder = Path(out_dir) / "cosim" / kind
-    folder.mkdir(parents=True, exist_ok=True)
-    ns = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
-    xml = f"""<?xml version="1.0" encoding="UTF-8"?>
-<!-- {seat} (the {kind} seat) coupled to LumbarSpine (the occupant), written by lumbar-fmu build.
-     The floor acceleration is fed to seat.floor.az by the host (lumbar-fmu cosim overrides it). -->
-<OspSystemStructure xmlns="{ns}" version="0.1">
-  <StartTime>0.0</StartTime>
-  <BaseStepSize>{step!r}</BaseStepSize>
-  <Algorithm>fixedStep</Algorithm>
-  <Simulators>
-    <Simulator name="seat" source="../../{seat}.fmu" stepSize="{step!r}"/>
-    <Simulator name="occupant" source="../../LumbarSpine.fmu" stepSize="{step!r}"/>
-  </Simulators>
-  <Connections>
-    <VariableConnection>
-      <Variable simulator="seat" name="seat.az"/>
-      <Variable simulator="occupant" name="seat.az"/>
-    </VariableConnection>
-    <VariableConnection>
-      <Variable simulator="occupant" name="seat.Fz"/>
-      <Variable simulator="seat" name="occupant.Fz"/>
-    </VariableConnection>
-  </Connections>
-</OspSystemStructure>
-"""
-    path = folder / "OspSystemStructure.xml"
-    path.write_text(xml, encoding="utf-8")
-    return path
+        say(f"seat FMU: {k}")
+        paths.append(build_seat(k, out_dir))
+    for k in KINDS:
+        paths.append(seat_occupant(k, out_dir).write_osp(out_dir / "cosim" / k / "OspSystemStructure.xml"))
+    if importlib.util.find_spec("fmu_manipulation_toolbox") is None:
+        say("nested seat-plus-occupant FMUs skipped: they need fmu-manipulation-toolbox "
+            "(pip install 'lumbar-fmu[cosim]')")
+        return paths
+    for k in KINDS:
+        say(f"nested FMU: LumbarSpine + {k} seat")
+        paths.append(build_nested(k, out_dir))
+    return paths
 
 
 def nested_name(kind: str) -> str:
@@ -272,25 +246,29 @@ def nested_name(kind: str) -> str:
     return f"LumbarSpine{kind.capitalize()}"
 
 
-def build_nested(kind: str, out_dir, step: float = COSIM_STEP) -> Path:
+def build_nested(kind: str, out_dir) -> Path:
     """Nest the seat FMU of ``kind`` and LumbarSpine.fmu (both already in ``out_dir``) into one FMU
-    with fmu-manipulation-toolbox's FMUContainer: floor.az in; the occupant's and the seat's
-    outputs out; the embedded FMUs' parameters exposed (``lumbarspine.subject``,
-    ``seat<kind>.<parameter>``). The container steps both every ``step`` s (the co-simulation's
-    recommended step) whatever the host's step. Units are added to its modelDescription.xml and
-    the result must validate with zero messages."""
+    with fmu-manipulation-toolbox's FMUContainer, as ``structure.seat_occupant`` connects them:
+    floor.az (and floor.ax, the occupant's seat.ax) in; the occupant's and the seat's outputs out;
+    the embedded FMUs' parameters exposed (``lumbarspine.subject``, ``seat<kind>.<parameter>``). The
+    container steps both every ``COSIM_STEP`` whatever the host's step. Units are added to its
+    modelDescription.xml and the result must validate with zero messages."""
     from fmu_manipulation_toolbox.assembly import Assembly
-    from lumbar_fmu.interface import lumbar_spine_variables
-    from seats.interface import MODEL_IDENTIFIERS, seat_variables
+
+    from lumbar_fmu.fmi.structure import seat_occupant
+    from lumbar_fmu.fmi.variables import MODEL_IDENTIFIERS, lumbar_spine_variables, seat_variables
 
     out_dir = Path(out_dir)
+    system = seat_occupant(kind, out_dir)
+    step = system.step
     seat_id = MODEL_IDENTIFIERS[kind]
     seat_fmu, occ_fmu = f"{seat_id}.fmu", "LumbarSpine.fmu"
+    fmu_of = {name: Path(path).name for name, path in system.components.items()}
     occ_vars, seat_vars = lumbar_spine_variables(), seat_variables(kind)
-    rows = ["rule;from_fmu;from_port;to_fmu;to_port", f"FMU;{seat_fmu};;;", f"FMU;{occ_fmu};;;",
-            f"INPUT;;floor.az;{seat_fmu};floor.az", f"INPUT;;floor.ax;{occ_fmu};seat.ax",
-            f"LINK;{seat_fmu};seat.az;{occ_fmu};seat.az",
-            f"LINK;{occ_fmu};seat.Fz;{seat_fmu};occupant.Fz"]
+    free = {("seat", "floor.az"): "floor.az", ("occupant", "seat.ax"): "floor.ax"}
+    rows = ["rule;from_fmu;from_port;to_fmu;to_port"] + [f"FMU;{f};;;" for f in fmu_of.values()]
+    rows += [f"INPUT;;{free[(c, port)]};{fmu_of[c]};{port}" for c, port in system.free_inputs]
+    rows += [f"LINK;{fmu_of[c.source]};{c.output};{fmu_of[c.target]};{c.input}" for c in system.connections]
     rows += [f"OUTPUT;{occ_fmu};{v.name};;{v.name}" for v in occ_vars if v.causality == "output"]
     rows += [f"OUTPUT;{seat_fmu};{v.name};;{v.name}" for v in seat_vars if v.causality == "output"]
     name = nested_name(kind)

@@ -1,11 +1,12 @@
 """A seat on its own: its pan (plus an optional rigid payload) on its element over a moving floor,
 loaded by a given occupant force. The numerics of the seat FMUs and of seat-alone studies
 (transmissibility, drop tests with a rigid mass); the coupled seat-occupant solve is the occupant
-integrator's (``lumbar_fmu.integrator``), which uses the same element kernels.
+integrator's (``lumbar_fmu.kernels.integrator``), which steps the pan with the same kernels.
 
-State ``y`` (layout Y_*): pan displacement s and rate v relative to the floor (m, m/s, up
-positive), plastic stroke p (m, down), absorbed energy (J), floor position and velocity (m, m/s,
-from the floor acceleration), pan relative acceleration (m/s^2). Outputs ``out`` (layout O_*).
+State ``y`` (layout Y_*): the seat state of ``elements`` (pan displacement s and rate v relative to
+the floor, m and m/s up positive; plastic stroke p, m down; absorbed energy, J), then floor position
+and velocity (m, m/s, from the floor acceleration) and the pan's relative acceleration (m/s^2).
+Outputs ``out`` (layout O_*).
 """
 from __future__ import annotations
 
@@ -14,10 +15,16 @@ import math
 import numpy as np
 from numba import njit
 
-from .elements import bottomed, element_force, static_displacement, stroke_update
-from .parameters import GRAVITY, RIGID, SP_KIND, SP_MASS, check_kind, seat_parameters
+from .elements import (
+    ST_E, ST_P, ST_S, ST_V, bottomed, element_force, pan_drift, pan_kick, static_displacement,
+)
+from .parameters import (
+    GRAVITY_MAX, RIGID, SP_KIND, SP_MASS, STANDARD_GRAVITY, check_kind, check_range,
+    seat_parameters,
+)
 
-Y_S, Y_V, Y_P, Y_E, Y_ZF, Y_VF, Y_A = range(7)
+Y_S, Y_V, Y_P, Y_E = ST_S, ST_V, ST_P, ST_E
+Y_ZF, Y_VF, Y_A = 4, 5, 6
 NY = 7
 O_PAN_AZ, O_S, O_V, O_FEL, O_STROKE, O_EABS, O_BOTTOM, O_FLOOR_Z, O_FLOOR_V = range(9)
 NO = 9
@@ -25,10 +32,14 @@ NO = 9
 #: largest internal step of the seat alone (s): ~1/20 of the stiffest period of the default seats
 #: (the bottomed cushion top, 2 MN/m on 1 kg: 4.4 ms); the step is also kept below the critical step
 MAX_DT = 50e-6
+#: accepted occupant preload (N) and payload (kg) of a seat alone
+MAX_PRELOAD = 1e5
+MAX_PAYLOAD = 500.0
 
 
 @njit(cache=True, inline="always")
-def relative_acceleration(sp, s, v, p, floor_az, occ_fz, payload, g):
+def relative_acceleration(sp: np.ndarray, s: float, v: float, p: float, floor_az: float,
+                          occ_fz: float, payload: float, g: float) -> tuple[float, float]:
     """Pan acceleration relative to the floor (m/s^2) and the element force (N).
 
     ``occ_fz``: occupant force on the pan (N, down); ``payload``: rigid mass moving with the pan
@@ -41,7 +52,8 @@ def relative_acceleration(sp, s, v, p, floor_az, occ_fz, payload, g):
 
 
 @njit(cache=True)
-def fill_outputs(sp, y, f_el, floor_az, out):
+def fill_outputs(sp: np.ndarray, y: np.ndarray, f_el: float, floor_az: float, out: np.ndarray
+    ) -> None:
     out[O_PAN_AZ] = floor_az + y[Y_A]
     out[O_S] = y[Y_S]
     out[O_V] = y[Y_V]
@@ -54,8 +66,9 @@ def fill_outputs(sp, y, f_el, floor_az, out):
 
 
 @njit(cache=True, error_model="numpy")
-def advance(y, out, sp, dt, n, floor_az, occ_fz, payload, g, rec):
-    """Advance ``n`` steps of ``dt`` (s) with velocity Verlet (the occupant integrator's scheme).
+def advance(y: np.ndarray, out: np.ndarray, sp: np.ndarray, dt: float, n: int, floor_az: np.ndarray,
+            occ_fz: np.ndarray, payload: float, g: float, rec: np.ndarray) -> int:
+    """Advance ``n`` steps of ``dt`` (s) with velocity Verlet (``elements.pan_drift``/``pan_kick``).
 
     ``floor_az`` (n+1,) floor acceleration at the step times, or (1,) held; ``occ_fz`` likewise
     (N, down). Rows of ``rec`` (n+1 or 0 rows) receive ``out`` at each step time. Returns 0 or the
@@ -64,6 +77,7 @@ def advance(y, out, sp, dt, n, floor_az, occ_fz, payload, g, rec):
     held_a = floor_az.shape[0] == 1
     held_f = occ_fz.shape[0] == 1
     record = rec.shape[0] > 0
+    st = y[:4]
     a0f = floor_az[0]
     a_rel, f_el = relative_acceleration(sp, y[Y_S], y[Y_V], y[Y_P], a0f, occ_fz[0], payload, g)
     y[Y_A] = a_rel
@@ -75,13 +89,9 @@ def advance(y, out, sp, dt, n, floor_az, occ_fz, payload, g, rec):
         f1 = occ_fz[0] if held_f else occ_fz[k + 1]
         y[Y_ZF] += dt * (y[Y_VF] + h * a0f)
         y[Y_VF] += h * (a0f + a1f)
-        vh = y[Y_V] + h * y[Y_A]
-        y[Y_S] += dt * vh
-        p_new, d_e = stroke_update(sp, y[Y_S], y[Y_P])
-        y[Y_P] = p_new
-        y[Y_E] += d_e
-        a_rel, f_el = relative_acceleration(sp, y[Y_S], vh + h * y[Y_A], y[Y_P], a1f, f1, payload, g)
-        y[Y_V] = vh + h * a_rel
+        vh = pan_drift(sp, st, y[Y_A], dt)
+        a_rel, f_el = relative_acceleration(sp, y[Y_S], y[Y_V], y[Y_P], a1f, f1, payload, g)
+        pan_kick(st, vh, a_rel, dt)
         y[Y_A] = a_rel
         a0f = a1f
         fill_outputs(sp, y, f_el, a1f, out)
@@ -105,42 +115,38 @@ def critical_dt(sp: np.ndarray, payload: float = 0.0) -> float:
 
 class SeatAlone:
     """One seat at static equilibrium under ``preload`` (N, the occupant's static force on the pan)
-    and a rigid ``payload`` (kg), advanced by the seat-alone kernel."""
+    and a rigid ``payload`` (kg), advanced by the seat-alone kernel.
+
+    ``design_mass`` (kg) sets the derived defaults of ``params`` (see ``parameters``); by default it
+    is what the seat carries, ``preload / g + payload``."""
 
     def __init__(self, kind: str, params: dict | None = None, *, preload: float = 0.0,
-                 payload: float = 0.0, gravity: float = GRAVITY, dt: float | None = None):
+                 payload: float = 0.0, gravity: float = STANDARD_GRAVITY,
+                 design_mass: float | None = None, dt: float | None = None):
         self.kind = check_kind(kind)
-        for name, v, lo, hi, unit in (("preload", preload, 0.0, 1e5, "N"),
-                                      ("payload", payload, 0.0, 500.0, "kg"),
-                                      ("gravity", gravity, 0.0, 30.0, "m/s2")):
-            if not (math.isfinite(v) and lo <= v <= hi):
-                from .parameters import SeatError
-
-                raise SeatError(f"{name} = {v!r} {unit} outside the accepted range {lo:g}-{hi:g} {unit}")
-        self.sp = seat_parameters(self.kind, **(params or {}))
-        self.preload = float(preload)
-        self.payload = float(payload)
-        self.g = float(gravity)
+        self.preload = check_range("preload", preload, 0.0, MAX_PRELOAD, "N")
+        self.payload = check_range("payload", payload, 0.0, MAX_PAYLOAD, "kg")
+        self.g = check_range("gravity", gravity, 0.0, GRAVITY_MAX, "m/s2")
+        if design_mass is None:
+            design_mass = self.preload / STANDARD_GRAVITY + self.payload
+        self.sp = seat_parameters(self.kind, design_mass, **(params or {}))
         self.dt = critical_dt(self.sp, self.payload) if dt is None else float(dt)
         load = self.preload + (self.sp[SP_MASS] + self.payload) * self.g
         self.s0 = static_displacement(self.sp, load)
         self._no_rec = np.zeros((0, NO))
         self._hold_a = np.zeros(1)
         self._hold_f = np.zeros(1)
+        self.y = np.zeros(NY)
+        self.out = np.zeros(NO)
         self.reset()
 
     def reset(self) -> None:
+        """Back to t = 0 at static equilibrium (the same arrays: hosts may hold views of them)."""
         self.t = 0.0
-        y = np.zeros(NY)
-        y[Y_S] = self.s0
-        out = np.zeros(NO)
-        advance(y, out, self.sp, self.dt, 0, np.zeros(1), np.array([self.preload]), self.payload,
-                self.g, self._no_rec)
-        if getattr(self, "y", None) is None:
-            self.y, self.out = y, out
-        else:  # keep the same array objects
-            self.y[:] = y
-            self.out[:] = out
+        self.y[:] = 0.0
+        self.y[Y_S] = self.s0
+        advance(self.y, self.out, self.sp, self.dt, 0, np.zeros(1), np.array([self.preload]),
+                self.payload, self.g, self._no_rec)
 
     def advance_hold(self, h: float, floor_az: float, occ_fz: float, fz_rate: float = 0.0) -> int:
         """One communication step of ``h`` s with the floor acceleration held and the occupant force
@@ -158,14 +164,13 @@ class SeatAlone:
         return int(status)
 
     def run(self, t: np.ndarray, floor_az: np.ndarray, occ_fz: np.ndarray | None = None) -> np.ndarray:
-        """Outputs (len(t), NO) over uniformly spaced times ``t`` (spacing <= the internal step is
-        not required: each interval is split into equal internal steps)."""
+        """Outputs (len(t), NO) over uniformly spaced times ``t``; each interval is split into equal
+        internal steps, the inputs linearly interpolated between the samples."""
         t = np.asarray(t, float)
         a = np.asarray(floor_az, float)
         f = np.full_like(a, self.preload) if occ_fz is None else np.asarray(occ_fz, float)
         step = float(t[1] - t[0])
         sub = max(1, math.ceil(step / self.dt - 1e-9))
-        # the input sampled at the internal steps, linearly interpolated between the samples
         ti = np.linspace(t[0], t[-1], (len(t) - 1) * sub + 1)
         rec = np.zeros((len(ti), NO))
         status = advance(self.y, self.out, self.sp, step / sub, len(ti) - 1, np.interp(ti, t, a),

@@ -3,19 +3,28 @@
 Sign conventions: ``s`` is the pan's displacement relative to the floor (m, up positive; the seat
 compresses when s < 0), ``v`` its rate; the element force is the upward force on the pan (N).
 ``p`` is the stroking seat's plastic stroke (m, down positive, never decreasing).
+
+The seat's state (``ST_*``): pan displacement s and rate v relative to the floor, plastic stroke p,
+absorbed energy. ``pan_drift`` and ``pan_kick`` are the two halves of the velocity-Verlet step of
+that state, the one integrator of the seat DOF: the seat alone (``alone.py``) and the occupant's
+coupled solve (``lumbar_fmu.kernels.integrator``) both step the pan with them.
 """
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 from .parameters import (
-    CUSHION, SP_AREA, SP_C, SP_E, SP_EPSB, SP_EPSD, SP_K, SP_KB, SP_KIND, SP_LIMIT, SP_LOWER, SP_NEXP,
-    SP_STOP_C, SP_STOP_K, SP_STROKE, SP_THICK, SP_UPPER, STROKING, SUSPENSION,
+    CUSHION, SP_AREA, SP_C, SP_E, SP_EPSB, SP_EPSD, SP_K, SP_KB, SP_KIND, SP_LIMIT, SP_LOWER,
+    SP_NEXP, SP_STOP_C, SP_STOP_K, SP_STROKE, SP_THICK, SP_UPPER, STROKING, SUSPENSION,
 )
+
+ST_S, ST_V, ST_P, ST_E = range(4)
+NSTATE = 4
 
 
 @njit(cache=True, inline="always")
-def foam_stress(eps, e, eps_d, n):
+def foam_stress(eps: float, e: float, eps_d: float, n: float) -> float:
     """Compressive stress (Pa) of the cushion foam at strain ``eps`` (compression positive):
     linear in tension, E eps (1 + (eps/eps_d)^n) in compression (stiffening toward densification)."""
     if eps <= 0.0:
@@ -24,7 +33,7 @@ def foam_stress(eps, e, eps_d, n):
 
 
 @njit(cache=True, inline="always")
-def element_force(sp, s, v, p):
+def element_force(sp: np.ndarray, s: float, v: float, p: float) -> float:
     """Upward force (N) of the seat element on the pan; 0 for the rigid seat."""
     kind = int(sp[SP_KIND])
     if kind == CUSHION:
@@ -58,7 +67,7 @@ def element_force(sp, s, v, p):
 
 
 @njit(cache=True, inline="always")
-def stroke_update(sp, s, p):
+def stroke_update(sp: np.ndarray, s: float, p: float) -> tuple[float, float]:
     """Return mapping of the stroking seat's absorber after a step to displacement ``s``: the new
     plastic stroke (at most the available stroke) and the energy absorbed over the step (J): limit
     load times the stroke added."""
@@ -74,7 +83,29 @@ def stroke_update(sp, s, p):
 
 
 @njit(cache=True, inline="always")
-def bottomed(sp, s):
+def pan_drift(sp: np.ndarray, st: np.ndarray, a: float, dt: float) -> float:
+    """First half of a velocity-Verlet step of the seat state ``st`` under the relative pan
+    acceleration ``a`` (m/s^2): half kick, drift, the absorber's return mapping. Leaves ``st[ST_V]``
+    at the velocity estimate the dampers see at the new position; returns the half-step velocity."""
+    h = 0.5 * dt
+    vh = st[ST_V] + h * a
+    st[ST_S] += dt * vh
+    p_new, d_e = stroke_update(sp, st[ST_S], st[ST_P])
+    st[ST_P] = p_new
+    st[ST_E] += d_e
+    st[ST_V] = vh + h * a
+    return vh
+
+
+@njit(cache=True, inline="always")
+def pan_kick(st: np.ndarray, vh: float, a: float, dt: float) -> None:
+    """Second half of the step: the velocity from the half-step one ``vh`` and the new relative
+    acceleration ``a``."""
+    st[ST_V] = vh + 0.5 * dt * a
+
+
+@njit(cache=True, inline="always")
+def bottomed(sp: np.ndarray, s: float) -> float:
     """1.0 when the seat is at an end stop or bottomed out, else 0.0."""
     kind = int(sp[SP_KIND])
     if kind == CUSHION:
@@ -86,7 +117,7 @@ def bottomed(sp, s):
     return 0.0
 
 
-def static_displacement(sp, load: float) -> float:
+def static_displacement(sp: np.ndarray, load: float) -> float:
     """Pan displacement (m) at which the element carries ``load`` (N, down) at rest."""
     from scipy.optimize import brentq
 
@@ -100,7 +131,7 @@ def static_displacement(sp, load: float) -> float:
     return float(brentq(lambda s: element_force(sp, s, 0.0, 0.0) - load, lo, 0.0, xtol=1e-14))
 
 
-def stiffest(sp) -> float:
+def stiffest(sp: np.ndarray) -> float:
     """Largest tangent stiffness the element reaches (N/m): bounds the stable internal step."""
     kind = int(sp[SP_KIND])
     if kind == CUSHION:

@@ -10,28 +10,38 @@ between it and the floor:
   of its energy absorber once the load exceeds it, until an end stop.
 - ``suspension``: a shock-mitigating seat: the pan on a spring and damper with end stops.
 
-Each parameter carries its unit, valid range and source. ``seat_parameters`` validates user values
+Each parameter carries its unit, valid range and source (``data/seat_parameters.csv``, their one
+home). ``seat_parameters`` validates user values
 and returns the flat array the kernels take (``elements.py``).
+
+Two parameters default to a *design mass*: the stroking seat's ``effective_mass`` (the mass its
+limit load is rated for) and the suspension's ``sprung_mass`` (the mass its spring and damper are
+tuned for) are, unless set, the design occupant's seat-borne mass plus the seat's own moving mass.
+The design occupant is the caller's to give (``design_mass``, kg): ``lumbar_fmu`` passes its M50
+occupant model's seat-borne mass; a seat alone takes what it carries.
 """
 from __future__ import annotations
 
+import csv
 import math
 from dataclasses import dataclass
+from importlib import resources
 
 import numpy as np
 
-GRAVITY = 9.80665
-#: Seat-borne mass of the M50 occupant model (kg): the LumbarSpine seated model's total mass, 48.373 kg
-#: (pelvis/thighs, spine, abdomen, upper torso), the default effective occupant mass of the seats.
-OCCUPANT_SEAT_MASS = 48.373
+#: Standard gravity (m/s^2), CGPM 1901; the one home of the value (lumbar_fmu's constants take it).
+STANDARD_GRAVITY = 9.80665
+#: Accepted gravitational acceleration (m/s^2), for the seat and the occupant alike: 0 (weightless)
+#: to 30 (about 3 g, beyond any planet a seat is designed for).
+GRAVITY_MAX = 30.0
 
 KINDS = ("rigid", "cushion", "stroking", "suspension")
 RIGID, CUSHION, STROKING, SUSPENSION = range(4)
 
 # flat parameter layout (seat array)
 (SP_KIND, SP_MASS, SP_K, SP_C, SP_LIMIT, SP_STROKE, SP_STOP_K, SP_STOP_C, SP_LOWER, SP_UPPER,
- SP_THICK, SP_AREA, SP_E, SP_EPSD, SP_NEXP, SP_EPSB, SP_KB, SP_S0) = range(18)
-NSP = 18
+ SP_THICK, SP_AREA, SP_E, SP_EPSD, SP_NEXP, SP_EPSB, SP_KB) = range(17)
+NSP = 17
 
 
 class SeatError(ValueError):
@@ -40,75 +50,50 @@ class SeatError(ValueError):
 
 @dataclass(frozen=True)
 class Param:
+    """One seat parameter: default ``value`` (None: the design mass plus the pan mass), unit,
+    accepted range and source."""
+
     name: str
-    value: float
+    value: float | None
     unit: str
     low: float
     high: float
     source: str
 
 
-PARAMETERS: dict[str, tuple[Param, ...]] = {
-    "rigid": (
-        Param("pan_mass", 8.0, "kg", 0.5, 50.0,
-              "chosen: aluminium pan and frame of a transport-aircraft seat place, ~8 kg"),
-    ),
-    "cushion": (
-        Param("pan_mass", 1.0, "kg", 0.1, 10.0,
-              "chosen: cover and upper foam moving with the occupant, ~1 kg"),
-        Param("thickness", 0.08, "m", 0.02, 0.20,
-              "chosen: aircraft seat cushions 5-10 cm (FAA AC 25.562-1B cushion tests)"),
-        Param("area", 0.12, "m2", 0.03, 0.40,
-              "chosen: loaded buttock-thigh contact area of a seated adult, ~0.1-0.15 m2 (Hubbard 1993)"),
-        Param("modulus", 25.0e3, "Pa", 5.0e3, 500.0e3,
-              "chosen: compressive modulus of flexible polyurethane seat foam, 10-100 kPa (Gibson and "
-              "Ashby 1997, Cellular Solids); 25 kPa sinks the M50 occupant ~1.5 cm (19 % strain)"),
-        Param("densification_strain", 0.75, "1", 0.4, 0.95,
-              "Gibson and Ashby 1997: densification strain ~1 - 1.4 rho*/rho_s, 0.7-0.8 for seat foam"),
-        Param("densification_exponent", 3.0, "1", 1.0, 8.0,
-              "chosen: stiffening law sigma = E eps (1 + (eps/eps_d)^n) toward densification"),
-        Param("bottom_strain", 0.9, "1", 0.5, 0.99,
-              "chosen: strain at which the foam is fully densified and the occupant bears on the pan"),
-        Param("bottom_stiffness", 2.0e6, "N/m", 1.0e4, 1.0e8,
-              "chosen: bottomed-out foam on a rigid pan, ~2 MN/m (stiffer than the 195 kN/m buttock)"),
-        Param("damping", 400.0, "N.s/m", 0.0, 1.0e5,
-              "chosen: foam damping ratio ~0.2 on the occupant (viscoelastic seat foam, 0.1-0.3)"),
-    ),
-    "stroking": (
-        Param("pan_mass", 12.0, "kg", 2.0, 50.0,
-              "chosen: crashworthy rotorcraft seat bucket, 10-20 kg (Desjardins 2006)"),
-        Param("limit_load_g", 14.5, "1", 2.0, 40.0,
-              "seats-and-pulses.md: 14.5 g is a common helicopter crash-seat value (MIL-S-58095A)"),
-        Param("effective_mass", OCCUPANT_SEAT_MASS + 12.0, "kg", 10.0, 200.0,
-              "the stroking mass: the M50 occupant model's seat-borne mass plus the bucket"),
-        Param("stroke", 0.30, "m", 0.02, 0.60,
-              "seats-and-pulses.md: available stroke about 30 cm"),
-        Param("ea_stiffness", 2.0e6, "N/m", 1.0e4, 1.0e8,
-              "chosen: elastic stiffness of the absorber and rails before it strokes"),
-        Param("end_stop_stiffness", 5.0e6, "N/m", 1.0e4, 1.0e9,
-              "chosen: steel end-of-stroke stop"),
-        Param("end_stop_damping", 2.0e3, "N.s/m", 0.0, 1.0e6, "chosen: end-stop contact damping"),
-    ),
-    "suspension": (
-        Param("pan_mass", 10.0, "kg", 1.0, 50.0,
-              "chosen: moving mass of a marine shock-mitigating seat, ~10-15 kg"),
-        Param("natural_frequency", 3.0, "Hz", 0.5, 20.0,
-              "seats-and-pulses.md: natural frequency 2-5 Hz with the occupant on it"),
-        Param("damping_ratio", 0.3, "1", 0.0, 2.0, "chosen: 0.2-0.5 for shock-mitigating seats"),
-        Param("sprung_mass", OCCUPANT_SEAT_MASS + 10.0, "kg", 5.0, 200.0,
-              "the M50 occupant model's seat-borne mass plus the pan: sets spring and damper"),
-        Param("travel", 0.15, "m", 0.02, 0.40,
-              "seats-and-pulses.md: travel 10-20 cm, half above and half below the static position"),
-        Param("end_stop_stiffness", 1.0e6, "N/m", 1.0e3, 1.0e9,
-              "chosen: elastomer bump stops, ~1 MN/m"),
-        Param("end_stop_damping", 2.0e3, "N.s/m", 0.0, 1.0e6, "chosen: bump-stop damping"),
-    ),
-}
+def check_range(name: str, value: object, low: float, high: float, unit: str, what: str = "") -> float:
+    """``value`` as a float, or SeatError naming it and its accepted range."""
+    u = "" if unit in ("1", "") else f" {unit}"
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise SeatError(f"{what}{name} = {value!r} is not a number") from None
+    if not (math.isfinite(v) and low <= v <= high):
+        raise SeatError(f"{what}{name} = {v!r}{u} outside the accepted range {low:g}-{high:g}{u}")
+    return v
 
 
-def describe(kind: str) -> list[dict]:
-    """The parameters of seat ``kind`` with units, ranges and sources."""
-    return [p.__dict__ for p in PARAMETERS[check_kind(kind)]]
+def _read_parameters() -> dict[str, tuple[Param, ...]]:
+    """The parameter sets of ``data/seat_parameters.csv`` (its source line says what it holds)."""
+    text = resources.files(__package__).joinpath("data", "seat_parameters.csv").read_text(encoding="utf-8")
+    rows = csv.DictReader(ln for ln in text.splitlines() if ln.strip() and not ln.startswith("#"))
+    out: dict[str, list[Param]] = {k: [] for k in KINDS}
+    for r in rows:
+        out[r["seat"]].append(Param(r["name"], float(r["value"]) if r["value"] else None, r["unit"],
+                                    float(r["low"]), float(r["high"]), r["source"]))
+    return {k: tuple(v) for k, v in out.items()}
+
+
+#: every seat's parameters, by seat kind
+PARAMETERS: dict[str, tuple[Param, ...]] = _read_parameters()
+
+
+def describe(kind: str, design_mass: float) -> list[dict]:
+    """The parameters of seat ``kind`` with units, ranges and sources; derived defaults are given
+    for ``design_mass`` (kg) and flagged ``derived``."""
+    kind = check_kind(kind)
+    v = values(kind, design_mass)
+    return [{**p.__dict__, "value": v[p.name], "derived": p.value is None} for p in PARAMETERS[kind]]
 
 
 def check_kind(kind: str) -> str:
@@ -118,31 +103,37 @@ def check_kind(kind: str) -> str:
     return k
 
 
-def values(kind: str, **overrides) -> dict[str, float]:
-    """Parameter values of seat ``kind`` with ``overrides`` checked against their ranges."""
+def values(kind: str, design_mass: float | None = None, **overrides) -> dict[str, float]:
+    """Parameter values of seat ``kind`` with ``overrides`` checked against their ranges.
+
+    ``design_mass`` (kg): the design occupant's seat-borne mass, which the derived defaults need
+    (the stroking and suspension seats' masses) when they are not overridden."""
     kind = check_kind(kind)
     params = {p.name: p for p in PARAMETERS[kind]}
-    out = {name: p.value for name, p in params.items()}
+    out = {}
     for name, v in overrides.items():
         if name not in params:
             raise SeatError(f"seat {kind} has no parameter {name!r}: accepted {', '.join(params)}")
         p = params[name]
-        try:
-            v = float(v)
-        except (TypeError, ValueError):
-            raise SeatError(f"seat {kind} parameter {name} = {v!r} is not a number") from None
-        if not (math.isfinite(v) and p.low <= v <= p.high):
-            u = "" if p.unit == "1" else f" {p.unit}"
-            raise SeatError(f"seat {kind} parameter {name} = {v!r}{u} outside the accepted range "
-                            f"{p.low:g}-{p.high:g}{u}")
-        out[name] = v
-    return out
+        out[name] = check_range(name, v, p.low, p.high, p.unit, f"seat {kind} parameter ")
+    for name, p in params.items():
+        if name in out:
+            continue
+        if p.value is not None:
+            out[name] = p.value
+            continue
+        if design_mass is None:
+            raise SeatError(f"seat {kind} parameter {name}: give it, or the design occupant mass "
+                            "(kg) it defaults from")
+        out[name] = check_range(name, float(design_mass) + out["pan_mass"], p.low, p.high, p.unit,
+                                f"seat {kind} parameter (design mass + pan mass) ")
+    return {name: out[name] for name in params}
 
 
-def seat_parameters(kind: str, **overrides) -> np.ndarray:
-    """(NSP,) flat parameter array of seat ``kind`` (SI units)."""
+def seat_parameters(kind: str, design_mass: float | None = None, **overrides) -> np.ndarray:
+    """(NSP,) flat parameter array of seat ``kind`` (SI units); ``design_mass`` as for ``values``."""
     kind = check_kind(kind)
-    v = values(kind, **overrides)
+    v = values(kind, design_mass, **overrides)
     sp = np.zeros(NSP)
     sp[SP_KIND] = KINDS.index(kind)
     sp[SP_MASS] = v["pan_mass"]
@@ -157,7 +148,7 @@ def seat_parameters(kind: str, **overrides) -> np.ndarray:
         sp[SP_C] = v["damping"]
     elif kind == "stroking":
         sp[SP_K] = v["ea_stiffness"]
-        sp[SP_LIMIT] = v["limit_load_g"] * GRAVITY * v["effective_mass"]
+        sp[SP_LIMIT] = v["limit_load_g"] * STANDARD_GRAVITY * v["effective_mass"]
         sp[SP_STROKE] = v["stroke"]
         sp[SP_STOP_K] = v["end_stop_stiffness"]
         sp[SP_STOP_C] = v["end_stop_damping"]
@@ -166,7 +157,7 @@ def seat_parameters(kind: str, **overrides) -> np.ndarray:
         w = 2.0 * math.pi * v["natural_frequency"]
         sp[SP_K] = m * w * w
         sp[SP_C] = 2.0 * v["damping_ratio"] * m * w
-        static = m * GRAVITY / sp[SP_K]
+        static = m * STANDARD_GRAVITY / sp[SP_K]
         # stops half the travel above and below the static position (s = -static at rest)
         sp[SP_LOWER] = -static - 0.5 * v["travel"]
         sp[SP_UPPER] = -static + 0.5 * v["travel"]

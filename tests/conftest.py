@@ -12,7 +12,7 @@ SHARED = REPO.parent / "shared"
 
 @pytest.fixture(scope="session")
 def fmu_dir(tmp_path_factory) -> Path:
-    from lumbar_fmu.fmu_build import build_all
+    from lumbar_fmu import build_all
 
     out = tmp_path_factory.mktemp("fmus")
     build_all(out)

@@ -1,4 +1,4 @@
-"""Derive the sagittal spine geometry (``lumbar_fmu/data/spine_geometry.csv``).
+"""Derive the sagittal spine geometry (``lumbar_fmu/parameters/data/spine_geometry.csv``).
 
 Vertical positions: the MyoTorso chain (``../shared/data/myotorso/myotorso_chain.xml``,
 Apache-2.0, Walia et al. 2025 / Christophy et al. 2012). The lumbar body origins of that chain are
@@ -23,7 +23,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 CHAIN = ROOT.parent / "shared" / "data" / "myotorso" / "myotorso_chain.xml"
-OUT = ROOT / "lumbar_fmu" / "data" / "spine_geometry.csv"
+OUT = ROOT / "lumbar_fmu" / "parameters" / "data" / "spine_geometry.csv"
 
 #: Sacrum bone CG below the L5/S1 disc centre (m). The sacrum is about 10-11 cm long from the S1
 #: endplate to the apex (Standring, Gray's Anatomy 41st ed.); the CG of the tapering wedge lies at

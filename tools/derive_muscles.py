@@ -1,4 +1,4 @@
-"""Derive the sagittal muscle strands (``lumbar_fmu/data/muscle_strands.csv``) from MyoTorso.
+"""Derive the sagittal muscle strands (``lumbar_fmu/parameters/data/muscle_strands.csv``) from MyoTorso.
 
 Source: ``../shared/data/myotorso/`` (MyoTorso, Walia et al. 2025, a MuJoCo conversion of the
 Christophy et al. 2012 OpenSim lumbar model; Apache-2.0, attribution in data/myotorso/NOTICE.md).
@@ -43,8 +43,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 MYO = ROOT.parent / "shared" / "data" / "myotorso"
-OUT = ROOT / "lumbar_fmu" / "data" / "muscle_strands.csv"
-GEOM = ROOT / "lumbar_fmu" / "data" / "spine_geometry.csv"
+OUT = ROOT / "lumbar_fmu" / "parameters" / "data" / "muscle_strands.csv"
+GEOM = ROOT / "lumbar_fmu" / "parameters" / "data" / "spine_geometry.csv"
 
 BODY = {"sacrum": "Sacrum", "Abdomen": "Sacrum", "lumbar5": "L5", "lumbar4": "L4", "lumbar3": "L3",
         "lumbar2": "L2", "lumbar1": "L1", "torso": "T11"}
@@ -56,28 +56,15 @@ ANCHOR_JOINT = {"sacrum": "L5S1", "Abdomen": "L5S1", "lumbar5": "L5S1", "lumbar4
                 "lumbar3": "L3L4", "lumbar2": "L2L3", "lumbar1": "L1L2", "torso": "T12L1"}
 
 
+#: MyoTorso fascicle-name pattern -> group (step 2 of the module docstring)
+GROUP_PATTERNS = ((r"EO", "EXTOBL"), (r"IO", "INTOBL"), (r"rect_abd", "RECTABD"), (r"MF", "LUMULT"),
+                  (r"LTpL", "LOPLU"), (r"LTpT", "LOPTH"), (r"IL_L\d", "ILPLU"), (r"IL_R\d", "ILPTH"),
+                  (r"Ps", "PSOAS"), (r"QL", "QULUM"))
+
+
 def group_of(name: str) -> str | None:
-    if name.startswith("EO"):
-        return "EXTOBL"
-    if name.startswith("IO"):
-        return "INTOBL"
-    if name.startswith("rect_abd"):
-        return "RECTABD"
-    if name.startswith("MF"):
-        return "LUMULT"
-    if name.startswith("LTpL"):
-        return "LOPLU"
-    if name.startswith("LTpT"):
-        return "LOPTH"
-    if re.match(r"IL_L\d", name):
-        return "ILPLU"
-    if re.match(r"IL_R\d", name):
-        return "ILPTH"
-    if name.startswith("Ps"):
-        return "PSOAS"
-    if name.startswith("QL"):
-        return "QULUM"
-    return None
+    """The study's group of a MyoTorso fascicle, or None for a fascicle it does not use."""
+    return next((g for pat, g in GROUP_PATTERNS if re.match(pat, name)), None)
 
 
 def _rot(a, v):
@@ -178,7 +165,7 @@ def main() -> None:
     rows = []
     for (grp, bo, bi), fas in sorted(lumps.items()):
         w = sum(f for f, *_ in fas)
-        mean = lambda k, e: sum(f * x[e][k] for f, *x in [(f, o, i) for f, o, i, _ in fas]) / w  # noqa: E731
+        mean = lambda k, e: sum(f * x[e][k] for f, *x in [(f, o, i) for f, o, i, _ in fas]) / w
         ox = sum(f * o[1] for f, o, i, _ in fas) / w
         oz = sum(f * o[2] for f, o, i, _ in fas) / w
         oy = sum(f * abs(o[3]) for f, o, i, _ in fas) / w

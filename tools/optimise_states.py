@@ -1,4 +1,4 @@
-"""Write lumbar_fmu/data/activation_states.csv: the optimised relaxed and tensed states of every
+"""Write lumbar_fmu/parameters/data/activation_states.csv: the optimised relaxed and tensed states of every
 subject (lumbar_fmu.activation.optimise, brief section 7). Run from the repository root:
     python tools/optimise_states.py
 """
@@ -7,10 +7,10 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
-from lumbar_fmu.activation import optimise
-from lumbar_fmu.layout import GROUPS
+from lumbar_fmu.experiments.activation import optimise
+from lumbar_fmu.kernels.layout import GROUPS
 
-OUT = Path(__file__).resolve().parents[1] / "lumbar_fmu" / "data" / "activation_states.csv"
+OUT = Path(__file__).resolve().parents[1] / "lumbar_fmu" / "parameters" / "data" / "activation_states.csv"
 
 
 def main() -> None:

@@ -1,4 +1,4 @@
-"""The golden cases: a fixed set of runs whose outputs are pinned in ``results.json``.
+"""The golden cases (``cases.toml``): a fixed set of runs whose outputs are pinned in ``results.json``.
 
 Each case is computed through the public API (``run``, ``sacral_displacement``, the FMU in fmpy),
 and reduced to a flat dict of numbers: per joint the peak Fz, Fx, My with their times and the
@@ -8,52 +8,25 @@ in the commit message.
 """
 from __future__ import annotations
 
+import tomllib
+from pathlib import Path
+
 import numpy as np
 
-from lumbar_fmu.layout import (
-    CONTRACT_JOINTS, GROUPS, JOINT_NAMES, OUT_FX, OUT_FZ, OUT_IAP, OUT_MUSCLE, OUT_MY, TR_DRI_XMAX,
-    TR_ENERGY_AT_PEAK, TR_MIN_FZ, TR_PEAK_FX, TR_PEAK_FZ, TR_PEAK_MY, TR_T_FX, TR_T_FZ, TR_T_MY,
+from lumbar_fmu.kernels.layout import (
+    OUT_FX, OUT_FZ, OUT_IAP, OUT_MUSCLE, OUT_MY, TR_DRI_XMAX, TR_MIN_FZ, TR_PEAK_FX, TR_PEAK_FZ,
+    TR_PEAK_MY, TR_T_FX, TR_T_FZ, TR_T_MY,
 )
+from lumbar_fmu.parameters.anatomy import CONTRACT_JOINTS, GROUPS, JOINT_NAMES
 
-#: custom activation of the golden set
-CUSTOM = {"LUMULT": 0.2, "RECTABD": 0.1, "PSOAS": 0.05}
-
+_TABLE = tomllib.loads((Path(__file__).parent / "cases.toml").read_text())
 #: name -> (kind, arguments)
-CASES: dict[str, tuple[str, dict]] = {
-    "potted-bare-subfailure": ("potted", dict(case="subfailure")),
-    "potted-bare-failure": ("potted", dict(case="failure")),
-    "potted-relaxed-subfailure": ("potted", dict(case="subfailure", activation="relaxed")),
-    "potted-tensed-subfailure": ("potted", dict(case="subfailure", activation="tensed")),
-    "potted-F85-bare-subfailure": ("potted", dict(case="subfailure", subject="F85")),
-    "seated-M50-faa25": ("run", dict(pulse="faa-25.562-b1", subject="M50")),
-    "seated-F50-faa25": ("run", dict(pulse="faa-25.562-b1", subject="F50")),
-    "seated-F85-faa25": ("run", dict(pulse="faa-25.562-b1", subject="F85")),
-    "seated-M50-halfsine10": ("run", dict(pulse="halfsine:10g:100ms", subject="M50")),
-    "seated-F50-halfsine10": ("run", dict(pulse="halfsine:10g:100ms", subject="F50")),
-    "seated-F85-halfsine10": ("run", dict(pulse="halfsine:10g:100ms", subject="F85")),
-    "seated-M50-tensed-halfsine10": ("run", dict(pulse="halfsine:10g:100ms", activation="tensed")),
-    "seated-M50-bare-halfsine10": ("run", dict(pulse="halfsine:10g:100ms", activation="none",
-                                                muscles=False, iap=False)),
-    "seated-M50-custom-halfsine10": ("run", dict(pulse="halfsine:10g:100ms", activation=CUSTOM)),
-    "seated-M50-faa25-spine": ("run", dict(pulse="faa-25.562-b1-spine")),
-    "seated-M50-ubb15": ("run", dict(pulse="ubb-halfsine-15g-10ms")),
-    "seat-rigid-faa27": ("run", dict(pulse="faa-27.562-b1", seat="rigid")),
-    "seat-cushion-faa27": ("run", dict(pulse="faa-27.562-b1", seat="cushion")),
-    "seat-stroking-faa27": ("run", dict(pulse="faa-27.562-b1", seat="stroking")),
-    "seat-suspension-faa27": ("run", dict(pulse="faa-27.562-b1", seat="suspension")),
-    "tetanus-M50": ("tetanus", dict(subject="M50")),
-    "tetanus-F50": ("tetanus", dict(subject="F50")),
-    "fmu-M50-faa25-1ms": ("fmu", dict(pulse="faa-25.562-b1", output_interval=1e-3)),
-}
-
+CASES: dict[str, tuple[str, dict]] = {n: (c["kind"], c["args"]) for n, c in _TABLE.items()}
 #: the cases a fast check runs (the meta-test of the net's strength)
-FAST = ("potted-bare-subfailure", "potted-bare-failure", "potted-relaxed-subfailure",
-        "seated-M50-halfsine10", "seated-F85-halfsine10", "seated-M50-bare-halfsine10",
-        "seated-M50-custom-halfsine10", "seated-M50-faa25-spine", "seat-cushion-faa27",
-        "seat-stroking-faa27", "seat-suspension-faa27", "tetanus-M50")
+FAST = tuple(n for n, c in _TABLE.items() if c.get("fast"))
 
 
-def _joints(track, rec, static, dt) -> dict:
+def _joints(track, static) -> dict:
     out = {}
     for name in CONTRACT_JOINTS:
         j = JOINT_NAMES.index(name)
@@ -71,7 +44,7 @@ def _run(args: dict) -> dict:
 
     r = run(**args)
     j = r.to_json()
-    out = _joints(r.track, r.rec, r.static, r.dt)
+    out = _joints(r.track, r.static)
     out.update({"risk_T12L1": j["risk"]["T12L1"], "DRIz": j["DRIz"], "DRI_xmax": r.track[TR_DRI_XMAX],
                 "lumbar_load_peak": j["lumbar_load_peak"], "seat_Fz_peak": j["seat_Fz_peak"],
                 "torso_az_peak": j["torso_az_peak"], "pelvis_az_peak": j["pelvis_az_peak"],
@@ -95,31 +68,20 @@ def _potted(args: dict) -> dict:
     static[OUT_FZ:OUT_FZ + 7] = e.fz[0]
     static[OUT_FX:OUT_FX + 7] = e.fx[0]
     static[OUT_MY:OUT_MY + 7] = e.my[0]
-    track = np.zeros(TR_T_MY + 7)
-    track[TR_PEAK_FZ:TR_PEAK_FZ + 7] = e.peak_fz
-    track[TR_T_FZ:TR_T_FZ + 7] = e.t_fz
-    track[TR_PEAK_FX:TR_PEAK_FX + 7] = e.peak_fx
-    track[TR_PEAK_MY:TR_PEAK_MY + 7] = e.peak_my
-    track[TR_MIN_FZ:TR_MIN_FZ + 7] = np.min(e.fz, axis=0)
-    t_fx = e.time[np.argmax(np.abs(e.fx), axis=0)]
-    t_my = e.time[np.argmax(np.abs(e.my), axis=0)]
-    track[TR_T_FX:TR_T_FX + 7] = t_fx
-    track[TR_T_MY:TR_T_MY + 7] = t_my
-    out = {k: v for k, v in _joints(track, None, static, None).items() if not k.startswith("T11T12")}
+    out = {k: v for k, v in _joints(e.track, static).items() if not k.startswith("T11T12")}
     out.update({"energy_at_peak": e.energy_at_peak, "risk_T12L1": e.risk, "D": e.peak_displacement,
                 "status": e.status})
-    assert TR_ENERGY_AT_PEAK  # the energy is the kernel's own running integral
     return out
 
 
 def _tetanus(args: dict) -> dict:
-    from lumbar_fmu.weibayes import tetanic_force
+    from lumbar_fmu.experiments.weibayes import tetanic_force
 
     return {"T12L1_tetanic": tetanic_force(args["subject"])}
 
 
 def _fmu(args: dict, fmu_path) -> dict:
-    from lumbar_fmu.fmu_run import simulate_pulse
+    from lumbar_fmu.fmi.fmpy_run import simulate_pulse
 
     res = simulate_pulse(fmu_path, args["pulse"], output_interval=args["output_interval"])
     out = {}

@@ -28,7 +28,7 @@ def main() -> None:
     names = a.only or list(CASES)
     fmu = None
     if any(CASES[n][0] == "fmu" for n in names):
-        from lumbar_fmu.fmu_build import build_lumbar_spine
+        from lumbar_fmu import build_lumbar_spine
 
         fmu = build_lumbar_spine(tempfile.mkdtemp(prefix="golden_fmu_"))
     commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True,

@@ -7,7 +7,6 @@ import math
 from pathlib import Path
 
 import pytest
-
 from cases import CASES, compute
 
 RESULTS = json.loads((Path(__file__).parent / "results.json").read_text())["cases"]

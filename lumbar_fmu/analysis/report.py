@@ -1,0 +1,180 @@
+"""Text reports of the JSON results, as the command line prints them (one function per command's
+result; the CLI only dispatches). Every function takes the result's JSON form."""
+from __future__ import annotations
+
+from ..parameters import constants as C
+
+
+def table(rows: list[list[str]], header: list[str]) -> str:
+    """A right-aligned plain-text table."""
+    widths = [max(len(str(r[i])) for r in rows + [header]) for i in range(len(header))]
+    line = "  ".join(h.rjust(w) for h, w in zip(header, widths))
+    out = [line, "-" * len(line)]
+    out += ["  ".join(str(c).rjust(w) for c, w in zip(r, widths)) for r in rows]
+    return "\n".join(out)
+
+
+def loads(peak: dict, risk: float, subject: str, extra: list[str]) -> str:
+    """The per-joint peak table, the T12/L1 risk line and ``extra`` lines."""
+    rows = [[j, f"{v['Fz']:.0f}", f"{v['t_Fz'] * 1e3:.1f}", f"{v['Fx']:.0f}", f"{v['My']:.1f}"]
+            for j, v in peak.items()]
+    lines = [table(rows, ["joint", "Fz peak (N)", "t (ms)", "Fx peak (N)", "My peak (N m)"]),
+             f"T12/L1 fracture risk ({subject}): {risk:.1%} at {peak['T12L1']['Fz']:.0f} N"]
+    return "\n".join(lines + list(extra))
+
+
+def seat_line(j: dict) -> list[str]:
+    """The seat's response in one line (nothing for the rigid seat)."""
+    s = j["seat"]
+    if s["name"] == "rigid":
+        return []
+    line = (f"seat {s['name']}: pan acceleration peak {s['pan_az_peak_mps2'] / C.GRAVITY:.1f} g, "
+            f"largest compression {s['max_compression_m'] * 1e2:.1f} cm, element force peak "
+            f"{s['peak_seat_force_N']:.0f} N")
+    if s["name"] == "stroking":
+        line += f", stroke used {s['stroke_used_m'] * 1e2:.1f} cm, {s['energy_absorbed_J']:.0f} J absorbed"
+    if s.get("bottomed"):
+        line += " (bottomed out / end stop)"
+    return [line]
+
+
+def _injury_lines(j: dict) -> list[str]:
+    faa = j["faa_25_562_lumbar"]
+    return [f"DRIz: {j['DRIz']:.2f} (about 5 % risk at {C.DRI_5PCT:g}; AEP-55 limit {C.DRI_AEP55_LIMIT:g})",
+            f"lumbar load peak (L5/S1): {j['lumbar_load_peak']:.0f} N, 14 CFR 25.562 limit "
+            f"{C.FAA_LUMBAR_LIMIT:.0f} N: {'pass' if faa['pass'] else 'FAIL'}"]
+
+
+def run(j: dict, plot: str | None = None) -> str:
+    """``lumbar-fmu run``."""
+    seat = j["seat"]["name"]
+    where = "seat-pan" if seat == "rigid" else f"floor, {seat} seat,"
+    p = j["pulse"]
+    head = (f"{j['subject']}, activation {j['activation']}, {where} pulse {p['name']} "
+            f"({p['peak_az_g']:.1f} g, {p['duration_s'] * 1e3:.0f} ms), "
+            f"{j['duration_s'] * 1e3:.0f} ms at dt {j['dt_s'] * 1e6:.0f} us")
+    extra = _injury_lines(j)
+    if j["switches"]["iap"]:
+        extra.append(f"intra-abdominal pressure: {j['iap']['static_Pa']:.0f} Pa at rest, peak "
+                     f"{j['iap']['peak_Pa']:.0f} Pa")
+    if j["switches"]["muscles"]:
+        extra.append("muscle tension peaks (N): " + ", ".join(f"{g} {v['peak_N']:.0f}"
+                                                              for g, v in j["muscles"].items()))
+    extra += seat_line(j) + [f"warning: {w}" for w in j["warnings"]] + ([f"plot: {plot}"] if plot else [])
+    return head + "\n" + loads(j["peak"], j["risk"]["T12L1"], j["subject"], extra)
+
+
+def cosim(j: dict) -> str:
+    """``lumbar-fmu cosim``."""
+    c = j["cosim"]
+    head = (f"libcosim: {c['seat_fmu']} + LumbarSpine.fmu, {j['subject']}, {j['activation']}, floor "
+            f"pulse {j['pulse']['name']}; {c['steps']} steps of {c['step_s'] * 1e6:.0f} us in "
+            f"{c['wall_s']:.2f} s ({c['realtime_factor']:.2f}x real time)")
+    return head + "\n" + loads(j["peak"], j["risk"]["T12L1"], j["subject"],
+                               _injury_lines(j) + seat_line(j))
+
+
+def compare_seats(j: dict) -> str:
+    """``lumbar-fmu compare-seats``."""
+    rows = [[r["seat"], f"{r['T12L1_Fz_peak_N']:.0f}", f"{r['risk_T12L1']:.1%}", f"{r['DRIz']:.1f}",
+             f"{r['lumbar_load_peak_N']:.0f}", "pass" if r["faa_25_562_pass"] else "FAIL",
+             f"{r['stroke_used_m'] * 100:.1f}", f"{r['max_seat_compression_m'] * 100:.1f}",
+             "yes" if r["bottomed"] else "no"] for r in j["seats"]]
+    out = [f"{j['subject']}, {j['activation']}, floor pulse {j['pulse']['name']} ({j['pulse']['description']})",
+           table(rows, ["seat", "T12L1 peak (N)", "risk", "DRIz", "L5S1 peak (N)", "25.562",
+                        "stroke (cm)", "compression (cm)", "bottomed"])]
+    if j.get("plot"):
+        out.append(f"plot: {j['plot']}")
+    return "\n".join(out)
+
+
+def sensitivity(j: dict) -> str:
+    """``lumbar-fmu sensitivity``."""
+    run_ = j["run"]
+    out = [f"sensitivity: {j['cases']} LHS cases (seed {j['seed']}) of the {j['experiment']} experiment, "
+           f"{run_['cases_run']} run now ({run_['cases_resumed']} found done) in {run_['wall_s']:.1f} s on "
+           f"{run_['workers']} worker(s); results in {j['out']}"]
+    for key in ("T12L1.Fz_peak", "L5S1.Fz_peak", "iap_peak"):
+        top = sorted(((abs(d[key]["r"]), name, d[key]) for name, d in j["correlations"].items()
+                      if d[key]["r"] == d[key]["r"]), key=lambda x: x[0], reverse=True)[:5]
+        out.append(f"{key} (metamodel R2 {j['metamodel'][key]['r2']:.3f}): " + ", ".join(
+            f"{name} r={d['r']:+.2f} [{d['ci'][0]:+.2f}, {d['ci'][1]:+.2f}]" for _, name, d in top))
+    for f in j["findings"].values():
+        out.append(f"study finding ({f['study']}): {'reproduced' if f['reproduced'] else 'not reproduced'}; "
+                   f"leading here {', '.join(f['leading_variables'])}")
+    return "\n".join(out)
+
+
+def sweep(info: dict, out_dir: str) -> str:
+    """``lumbar-fmu sweep``."""
+    out = [f"sweep: {info['cases']} cases, {info['cases_run']} run now ({info['cases_resumed']} found "
+           f"done) in {info['wall_s']:.1f} s on {info['workers']} worker(s): {out_dir}/results.parquet"]
+    if info.get("plot"):
+        out.append(f"plot: {info['plot']}")
+    return "\n".join(out)
+
+
+def weibayes(j: dict) -> str:
+    """``lumbar-fmu weibayes``."""
+    inc = j["incidence"]
+    rows = [[k, f"{c['shape']:.3f}", f"{c['scale_N']:.0f}", f"{c['ci95_N'][0]:.0f}-{c['ci95_N'][1]:.0f}",
+             f"{c['tetanic_T12L1_N']:.0f}", f"{c['seed_scale_N']:.0f}", f"{c['difference_pct']:+.1f} %"]
+            for k, c in j["curves"].items()]
+    return "\n".join([
+        f"convulsive therapy, thoracic/thoracolumbar fractures: men {inc['male']['fractured']}/"
+        f"{inc['male']['n']}, women {inc['female']['fractured']}/{inc['female']['n']} "
+        f"(lumbar fractures {inc['all']['lumbar_fractures']})",
+        table(rows, ["curve", "shape", "scale (N)", "95 % CI", "tetanic F (N)", "seed (N)", "difference"]),
+        j["method"]])
+
+
+def seats(items: dict) -> str:
+    """``lumbar-fmu seats``."""
+    out = []
+    for k, params in items.items():
+        out.append(f"{k}:")
+        for p in params:
+            note = " (design occupant + pan)" if p.get("derived") else ""
+            out.append(f"  {p['name']:24s} {p['value']:<10.5g} {p['unit']:6s} [{p['low']:g}, {p['high']:g}]  "
+                       f"{p['source']}{note}")
+    return "\n".join(out)
+
+
+def experiment(j: dict, plot: str | None = None) -> str:
+    """``lumbar-fmu experiment sacral-displacement``."""
+    head = (f"potted spine, {j['subject']}, case {j['case']}: sacral displacement D = "
+            f"{j['peak_displacement_mm']:.3f} mm (sin^2 pulse, 24 ms)")
+    extra = ([f"strain energy at the T12/L1 peak: {j['energy_at_peak_J']:.2f} J"]
+             + ([f"seed targets: {j['targets']}"] if j["targets"] else []) + ([f"plot: {plot}"] if plot else []))
+    return head + "\n" + loads(j["peak"], j["risk"]["T12L1"], j["subject"], extra)
+
+
+def optimisation(j: dict) -> str:
+    """``lumbar-fmu optimise-activation``."""
+    rows = [[g, f"{v:.4f}", f"{j['muscle_force_N'][g]:.0f}"] for g, v in j["activations"].items()]
+    c = j["constraints"]
+    return "\n".join([
+        f"optimised {j['state']} state, {j['subject']} (standing, sacrum fixed, gravity, IAP baseline "
+        f"{j['iap_Pa'] - j['iap_change_Pa']:.0f} Pa): {j['message']}, {j['evaluations']} equilibria",
+        table(rows, ["group", "activation", "tension (N)"]),
+        f"T12/L1 compression {j['T12L1_compression_N']:.0f} N (limit {c['T12L1_limit_N']:.0f} N); torso CG "
+        f"AP displacement {j['torso_dx_mm']:.2f} mm (limit {c['torso_dx_limit_mm']:g} mm); IAP "
+        f"{j['iap_Pa']:.0f} Pa ({j['iap_change_Pa']:+.0f} Pa from the baseline)"])
+
+
+def pulses(items: list[dict]) -> str:
+    """``lumbar-fmu pulses``."""
+    rows = [[p["name"], f"{p['peak_az_g']:.1f}", f"{p['duration_s'] * 1e3:.0f}",
+             f"{p['delta_v_mps']:.2f}", p["description"]] for p in items]
+    return (table(rows, ["name", "peak az (g)", "ms", "dv (m/s)", "what it is"])
+            + "\n\nparametric: halfsine:<g>g:<ms>ms, triangle:<g>g:<rise_ms>ms:<ms>ms; or a CSV "
+              "file with a header time,az (s, m/s2; --units g)")
+
+
+def demo(j: dict) -> str:
+    """``lumbar-fmu demo``."""
+    p = j["pulse"]
+    head = (f"built {j['fmu']} ({j['build_s']:.1f} s); ran it in fmpy on {p['name']} ({p['description']}; "
+            f"{p['source']}) in {j['fmpy_wall_s']:.2f} s")
+    return head + "\n" + loads(j["peak"], j["risk"]["T12L1"], j["subject"],
+                               _injury_lines(j) + [f"plot: {j['plot']}", f"summary: {j['json']}"])

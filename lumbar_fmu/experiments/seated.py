@@ -1,0 +1,188 @@
+"""The seated occupant on a seat-pan pulse, or on a seat over a floor pulse: ``run``.
+
+>>> from lumbar_fmu import run
+>>> r = run("faa-25.562-b1", subject="M50")
+>>> r.peak["T12L1"]["Fz"], r.risk_t12l1, r.driz
+
+The run integrates the same Numba core (``solve.simulation.Simulation``) that the studies and the
+FMU use.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import checks
+from ..analysis.risk import driz_from_peak, t12l1_risk
+from ..analysis.summary import header_block, injury_block, joint_block, loads_block, seat_block, track_peaks
+from ..kernels.layout import (
+    J_L5S1, J_T12L1, NJ, NOUT, OUT_EABS, OUT_FX, OUT_FZ, OUT_IAP, OUT_MUSCLE, OUT_MY, OUT_PAN_AZ,
+    OUT_PELVIS_AZ, OUT_SEAT_FZ, OUT_SEAT_S, OUT_STROKE, OUT_TORSO_AZ, TR_BOTTOM, TR_DRI_XMAX,
+    TR_MAX_COMPRESSION, TR_PEAK_FZ, TR_SEAT_FEL,
+)
+from ..model.occupant import DEFAULT_ACTIVATION, Occupant
+from ..parameters import constants as C
+from ..parameters.anatomy import CONTRACT_JOINTS, GROUPS, JOINT_NAMES
+from ..parameters.subjects import get_subject
+from ..solve.inputs import input_table
+from ..solve.simulation import Simulation
+from .pulses import Pulse, parse_pulse
+
+#: Most rows a run records (longer runs record every k-th step; peaks are tracked every step).
+MAX_ROWS = 40000
+
+
+@dataclass
+class RunResult:
+    """Histories and peaks of one seated run. SI units: s, N, N m, m/s^2."""
+
+    subject: str
+    activation: str
+    pulse: Pulse
+    dt: float
+    time: np.ndarray
+    az: np.ndarray  # kinematic driver acceleration at the recorded times (the pan, or the floor)
+    ax: np.ndarray
+    rec: np.ndarray  # (n, NOUT) outputs, layout OUT_*
+    track: np.ndarray
+    static: np.ndarray  # outputs at rest
+    status: int
+    targets: np.ndarray = field(default_factory=lambda: np.zeros(11))
+    switches: tuple = (False, False)
+    seat: str = "rigid"
+    extra: dict = field(default_factory=dict)
+
+    def muscle(self, group: str) -> np.ndarray:
+        """History of the tension (N, both sides) of muscle group ``group`` (e.g. LUMULT)."""
+        return self.rec[:, OUT_MUSCLE + GROUPS.index(group)]
+
+    @property
+    def iap(self) -> np.ndarray:
+        """History of the intra-abdominal pressure (Pa)."""
+        return self.rec[:, OUT_IAP]
+
+    def joint(self, name: str, load: str = "Fz") -> np.ndarray:
+        """History of ``load`` (Fz, Fx or My) at joint ``name`` (e.g. T12L1)."""
+        j = JOINT_NAMES.index(name)
+        col = {"Fz": OUT_FZ, "Fx": OUT_FX, "My": OUT_MY}[load]
+        return self.rec[:, col + j]
+
+    @property
+    def peak(self) -> dict:
+        """Per joint (top down) the peak Fz, Fx, My and their times (N, N m, s)."""
+        return joint_block(track_peaks(self.track))
+
+    @property
+    def t12l1_peak(self) -> float:
+        """Largest T12/L1 compression (N)."""
+        return float(self.track[TR_PEAK_FZ + J_T12L1])
+
+    @property
+    def risk_t12l1(self) -> float:
+        """T12/L1 fracture probability of the subject at the peak."""
+        return float(t12l1_risk(self.t12l1_peak, self.subject))
+
+    @property
+    def driz(self) -> float:
+        """Dynamic Response Index of the seat-pan acceleration."""
+        return driz_from_peak(float(self.track[TR_DRI_XMAX]))
+
+    @property
+    def lumbar_load_peak(self) -> float:
+        """Largest pelvis-lumbar (L5/S1) compression (N)."""
+        return float(self.track[TR_PEAK_FZ + J_L5S1])
+
+    @property
+    def max_compression(self) -> np.ndarray:
+        """Largest compression of each joint (m, kernel order)."""
+        return self.track[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ].copy()
+
+    def to_json(self) -> dict:
+        """The run's JSON form (``lumbar-fmu run --json``)."""
+        return {
+            **header_block(self.subject, self.activation, self.pulse, self.time[-1]),
+            "dt_s": self.dt,
+            "peak": self.peak,
+            "static": loads_block(self.static),
+            **injury_block(self.subject, self.t12l1_peak, self.lumbar_load_peak, self.driz),
+            "seat_Fz_peak": float(np.max(self.rec[:, OUT_SEAT_FZ])),
+            "torso_az_peak": float(np.max(np.abs(self.rec[:, OUT_TORSO_AZ]))),
+            "pelvis_az_peak": float(np.max(np.abs(self.rec[:, OUT_PELVIS_AZ]))),
+            "max_joint_compression_mm": {n: float(self.max_compression[JOINT_NAMES.index(n)] * 1e3)
+                                         for n in CONTRACT_JOINTS},
+            "muscles": {g: {"static_N": float(self.static[OUT_MUSCLE + i]),
+                            "peak_N": float(np.max(self.rec[:, OUT_MUSCLE + i])),
+                            "activation": float(self.targets[i])} for i, g in enumerate(GROUPS)},
+            "iap": {"static_Pa": float(self.static[OUT_IAP]), "peak_Pa": float(np.max(self.iap)),
+                    "min_Pa": float(np.min(self.iap))},
+            "switches": {"muscles": self.switches[0], "iap": self.switches[1]},
+            "seat": self.seat_summary(),
+            "warnings": self.warnings(),
+            **self.extra,
+        }
+
+    def seat_summary(self) -> dict:
+        """The seat's response: stroke used, energy absorbed, peak element force, bottoming."""
+        r = self.rec
+        return seat_block(self.seat, r[:, OUT_PAN_AZ], r[:, OUT_SEAT_S], r[:, OUT_STROKE], r[:, OUT_EABS],
+                          float(self.track[TR_SEAT_FEL]), bool(self.track[TR_BOTTOM] > 0.5))
+
+    def warnings(self) -> list[str]:
+        """What the user should know about this run (extrapolated joint laws, bottoming)."""
+        w = []
+        for n in CONTRACT_JOINTS:
+            c = self.max_compression[JOINT_NAMES.index(n)]
+            if c > C.MAX_JOINT_COMPRESSION:
+                w.append(f"{n} compressed {c * 1e3:.1f} mm, beyond the joint law's valid range "
+                         f"({C.MAX_JOINT_COMPRESSION * 1e3:.0f} mm): results past that are extrapolated")
+        if self.status:
+            w.append(f"the integration stopped being finite at step {self.status}")
+        if self.seat != "rigid" and self.track[TR_BOTTOM] > 0.5:
+            w.append(f"the {self.seat} seat bottomed out or reached an end stop")
+        return w
+
+    def plot(self, path: "str | Path") -> None:
+        """Joint-force histories beside the risk curve, saved to ``path`` (PNG)."""
+        from ..analysis.plotting import plot_run
+
+        plot_run(self, path)
+
+
+def run(pulse: "str | Pulse" = "faa-25.562-b1", subject: "str | int" = "M50",
+        activation: object = DEFAULT_ACTIVATION, *,
+        muscles: bool = True, iap: bool = True, seat: str = "rigid", seat_params: dict | None = None,
+        duration: float | None = None, dt: float | None = None, units: str = "si",
+        accelerometer_input: bool = False, gravity: float = C.GRAVITY) -> RunResult:
+    """Run the seated occupant with ``pulse`` as the seat-pan acceleration, or, with a ``seat``
+    other than rigid (cushion, stroking, suspension; ``seat_params`` override its parameters), as
+    the floor acceleration under that seat: seat and occupant then exchange force and motion inside
+    one integrator (the monolithic coupled solve).
+
+    ``activation``: none, relaxed, tensed, relaxed-study, tensed-study, or 11 values in 0-1 (see
+    ``parameters.activation_states``); ``muscles`` and ``iap`` switch the musculature and the
+    intra-abdominal pressure. ``duration`` (s) defaults to the pulse plus 150 ms. ``dt`` is the
+    internal step (default: the model's, ``constants.DEFAULT_DT``). With ``accelerometer_input``
+    the pulse includes gravity (+1 g at rest) and is converted to kinematic acceleration.
+    """
+    p = parse_pulse(pulse, units)
+    subj = get_subject(subject)
+    occ = Occupant(subj.name, activation, muscles, iap)
+    model = occ.model("seated", gravity=gravity, accelerometer_input=accelerometer_input, seat=seat,
+                      seat_params=seat_params)
+    if duration is None:
+        duration = p.duration + C.RUN_TAIL
+    duration = checks.in_range("duration", duration, 0.0, C.MAX_DURATION, "s", low_open=True)
+    sim = Simulation(model, dt)
+    t, ain = input_table(lambda tt: sim.kinematic(p.az(tt)), p.ax, duration, sim.dt)
+    checks.accelerations(ain[:, 0], ain[:, 1], f"pulse {p.name}")
+    n = t.size - 1
+    stride = max(1, int(np.ceil(n / MAX_ROWS)))
+    rec = np.zeros((n // stride, NOUT))
+    status = sim.advance(ain, rec=rec, rec_stride=stride)
+    rows = np.vstack([sim.static_out, rec])
+    idx = np.concatenate([[0], np.arange(1, rec.shape[0] + 1) * stride])
+    return RunResult(subj.name, occ.label, p, sim.dt, t[idx], ain[idx, 0], ain[idx, 1], rows,
+                     sim.track.copy(), sim.static_out.copy(), status, model.targets, (muscles, iap),
+                     seat=model.seat_kind)

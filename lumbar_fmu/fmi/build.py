@@ -1,0 +1,47 @@
+"""Locate and run the FMU build logic that lives in the repository's ``build/`` folder.
+
+Installed from a wheel, ``build/`` ships inside the package as ``lumbar_fmu/_build``; in a source
+checkout it is ``<repo>/build``. The module is loaded under a unique name.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+import importlib.util
+import sys
+from pathlib import Path
+
+
+def build_dir() -> Path:
+    """The folder holding the FMU build logic (``fmu_build.py``) and the FMU bootstrap."""
+    package = Path(__file__).resolve().parents[1]
+    for cand in (package / "_build", package.parent / "build"):
+        if (cand / "fmu_build.py").is_file():
+            return cand
+    raise FileNotFoundError("the FMU build scripts (build/fmu_build.py) are not installed")
+
+
+def _module():
+    name = "lumbar_fmu_build_logic"
+    if name in sys.modules:
+        return sys.modules[name]
+    spec = importlib.util.spec_from_file_location(name, build_dir() / "fmu_build.py")
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def build_all(out_dir: "str | Path" = ".", progress: Callable | None = None) -> list[Path]:
+    """Write every FMU of the project into ``out_dir`` (see ``build/fmu_build.py``); returns the
+    paths written. ``progress(message)`` is told of each step."""
+    return _module().build_all(out_dir, progress)
+
+
+def build_lumbar_spine(out_dir: "str | Path" = ".") -> Path:
+    """Write ``LumbarSpine.fmu`` into ``out_dir``."""
+    return _module().build_lumbar_spine(out_dir)
+
+
+def build_seat(kind: str, out_dir: "str | Path" = ".") -> Path:
+    """Write the seat FMU of ``kind`` into ``out_dir``."""
+    return _module().build_seat(kind, out_dir)

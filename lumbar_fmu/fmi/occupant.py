@@ -1,0 +1,136 @@
+"""LumbarSpine.fmu's behaviour, independent of any FMI backend: its parameters, stepping and state.
+
+The pythonfmu backend (``pythonfmu_adapter.GuardedSlave``) forwards every FMI call here; the call
+order, the guard and the FMU state are ``machine.FmuMachine``'s; the numerics are the simulation
+core's (``solve.simulation.Simulation``), the same the API runs.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+import numpy as np
+
+from ..analysis.risk import driz_from_peak, t12l1_risk
+from ..errors import FmuCallError
+from ..kernels.layout import (
+    J_L5S1, J_T12L1, NJ, OUT_FX, OUT_FZ, OUT_IAP, OUT_MUSCLE, OUT_MY, OUT_PELVIS_AZ, OUT_SEAT_FZ,
+    OUT_TORSO_AZ, TR_DRI_XMAX, TR_MAX_COMPRESSION, TR_PEAK_FZ,
+)
+from ..model.occupant import Occupant
+from ..parameters import constants as C
+from ..parameters.activation_states import ACTIVATION_CODES
+from ..parameters.anatomy import GROUPS, JOINT_NAMES
+from ..parameters.subjects import SUBJECT_CODES
+from ..solve.simulation import CoreState, Simulation
+from .machine import FmuMachine
+from .variables import lumbar_spine_variables
+
+_NAMES = {v: k for k, v in SUBJECT_CODES.items()}
+
+
+class OccupantFmuCore(FmuMachine):
+    """State machine and numerics of LumbarSpine.fmu. ``log(msg, level)`` reports to the host."""
+
+    model_identifier = "LumbarSpine"
+    ARRAY_SIZES = {"core": CoreState.SIZE}
+
+    def __init__(self, log: Callable[[str, str], None]):
+        super().__init__(log, lumbar_spine_variables())
+        self._invalid_reported = False
+        self.sim = None
+        self._build()
+
+    def _params(self) -> tuple:
+        v = self.values
+        return (int(v["subject"]), int(v["activation"]), bool(v["muscles"]), bool(v["iap"]),
+                bool(v["accelerometer_input"]), float(v["gravity"]),
+                tuple(float(v[f"act.{g}"]) for g in GROUPS))
+
+    def _check_params(self) -> None:
+        subject, activation, muscles = self._params()[:3]
+        if subject not in _NAMES:
+            raise FmuCallError(f"parameter subject = {subject} is not accepted: 1 (M50), 2 (F50), 3 (F85)")
+        if activation not in ACTIVATION_CODES:
+            raise FmuCallError(f"parameter activation = {activation} is not accepted: "
+                               + ", ".join(f"{k} ({n})" for k, n in ACTIVATION_CODES.items()))
+        if not muscles and activation != 0:
+            raise FmuCallError(f"parameter activation = {activation} ({ACTIVATION_CODES[activation]}) "
+                               "needs muscles = true; without the musculature only 0 (none) applies")
+        super()._check_params()
+
+    def _make(self) -> None:
+        subject, activation, muscles, iap, accel, gravity, acts = self._params()
+        state = ACTIVATION_CODES[activation] if activation != 3 else list(acts)
+        occ = Occupant(_NAMES[subject], state, muscles=muscles, iap=iap)
+        self.sim = Simulation(occ.model("seated", gravity=gravity, accelerometer_input=accel))
+        self._invalid_reported = False
+
+    def _reset(self) -> None:
+        self.sim.reset()
+        self._invalid_reported = False
+
+    def risk(self) -> float:
+        """The subject's T12/L1 fracture probability at the running peak."""
+        return float(t12l1_risk(float(self.sim.state.track[TR_PEAK_FZ + J_T12L1]), self.sim.model.subject))
+
+    def valid(self) -> bool:
+        """Every joint inside its law's valid compression range so far."""
+        return self.sim.max_compression() <= C.MAX_JOINT_COMPRESSION
+
+    # -- FmuMachine hooks -------------------------------------------------------------------
+    def _output_getters(self) -> dict:
+        """Closures reading each output straight from the simulation's state arrays (which stay the
+        same objects for the life of a model: state restores copy into them)."""
+        st = self.sim.state
+        out, track = st.out, st.track
+        g = {}
+        for j, name in enumerate(JOINT_NAMES):
+            g[f"{name}.Fz"] = (lambda i=OUT_FZ + j: out[i])
+            g[f"{name}.Fx"] = (lambda i=OUT_FX + j: out[i])
+            g[f"{name}.My"] = (lambda i=OUT_MY + j: out[i])
+        g["T12L1.Fz_peak"] = lambda: track[TR_PEAK_FZ + J_T12L1]
+        g["risk.T12L1"] = self.risk
+        g["DRIz"] = lambda: driz_from_peak(track[TR_DRI_XMAX])
+        g["lumbar_load_peak"] = lambda: track[TR_PEAK_FZ + J_L5S1]
+        g["iap.p"] = lambda: out[OUT_IAP]
+        for i, grp in enumerate(GROUPS):
+            g[f"muscle.{grp}"] = (lambda i=i: out[OUT_MUSCLE + i])
+        g["seat.Fz"] = lambda: out[OUT_SEAT_FZ]
+        g["torso.az"] = lambda: out[OUT_TORSO_AZ]
+        g["pelvis.az"] = lambda: out[OUT_PELVIS_AZ]
+        g["valid"] = self.valid
+        return g
+
+    def _time(self) -> float:
+        return self.sim.t
+
+    def _ready_message(self) -> str:
+        return (f"LumbarSpine ready: subject {self.sim.model.subject.name}, activation "
+                f"{ACTIVATION_CODES[int(self.values['activation'])]}, muscles "
+                f"{bool(self.values['muscles'])}, iap {bool(self.values['iap'])}, internal step "
+                f"{self.sim.dt * 1e6:.0f} us, static T12/L1 {self.get('T12L1.Fz'):.1f} N, IAP "
+                f"{self.get('iap.p'):.0f} Pa")
+
+    def _step(self, step_size: float) -> None:
+        now = self.t0 + self.sim.t
+        kz = self.input_acceleration("seat.az", self.sim.kinematic)
+        ax = self.input_acceleration("seat.ax")
+        status = self.sim.advance_hold(step_size, kz, ax)
+        if status:
+            self.mode = "error"
+            raise FmuCallError(f"the state stopped being finite {status} internal steps into the step "
+                               f"from t = {now:.6g} s; restore a saved FMU state (fmi2SetFMUstate) to "
+                               "go on from before it")
+        if not self._invalid_reported and not self.valid():
+            comp = self.sim.state.track[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ]
+            j = int(np.argmax(comp))
+            self._log(f"at t = {self.t0 + self.sim.t:.6g} s joint {JOINT_NAMES[j]} is compressed "
+                      f"{comp[j] * 1e3:.2f} mm, beyond the {C.MAX_JOINT_COMPRESSION * 1e3:.0f} mm "
+                      "valid range of its law: results from here on are extrapolated", "warning")
+            self._invalid_reported = True
+
+    def _snapshot(self) -> tuple[dict, dict[str, np.ndarray]]:
+        return {"invalid_reported": self._invalid_reported}, {"core": self.sim.state.flat()}
+
+    def _restore(self, meta: dict, arrays: dict[str, np.ndarray]) -> None:
+        self.sim.restore_from(CoreState.from_flat(arrays["core"]))
+        self._invalid_reported = bool(meta["invalid_reported"])

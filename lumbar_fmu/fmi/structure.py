@@ -1,0 +1,91 @@
+"""The one description of a seat-plus-occupant system: which FMUs, which connections, which step.
+
+``lumbar-fmu build`` writes it as an OSP system structure (``to_osp_xml``) and as the nested FMU's
+connection table (``build/fmu_build.py``); the co-simulation (``cosim``) takes the same description
+as data, never by parsing a file back.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from xml.etree import ElementTree as ET
+
+from .variables import MODEL_IDENTIFIERS
+
+#: recommended communication step of the seat-occupant co-simulation (s): README, "Seats"
+COSIM_STEP = 1e-4
+OSP_NAMESPACE = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
+
+
+@dataclass(frozen=True)
+class Connection:
+    """An output of one component feeding an input of another."""
+
+    source: str  # component name
+    output: str
+    target: str
+    input: str
+
+
+@dataclass(frozen=True)
+class SystemStructure:
+    """Components (name -> FMU path), connections and the communication step (s)."""
+
+    components: dict[str, Path]
+    connections: tuple[Connection, ...]
+    step: float = COSIM_STEP
+    #: free inputs of the system: (component, input) fed by the host, e.g. the floor acceleration
+    free_inputs: tuple[tuple[str, str], ...] = field(default_factory=tuple)
+    description: str = ""
+
+    def to_osp_xml(self, relative_to: Path | None = None) -> str:
+        """The OSP system structure (``OspSystemStructure.xml``); FMU sources relative to the
+        folder ``relative_to`` when given, else absolute."""
+        ET.register_namespace("", OSP_NAMESPACE)
+        root = ET.Element(f"{{{OSP_NAMESPACE}}}OspSystemStructure", {"version": "0.1"})
+        ET.SubElement(root, f"{{{OSP_NAMESPACE}}}StartTime").text = "0.0"
+        ET.SubElement(root, f"{{{OSP_NAMESPACE}}}BaseStepSize").text = repr(self.step)
+        ET.SubElement(root, f"{{{OSP_NAMESPACE}}}Algorithm").text = "fixedStep"
+        sims = ET.SubElement(root, f"{{{OSP_NAMESPACE}}}Simulators")
+        for name, path in self.components.items():
+            src = Path(path).resolve()
+            if relative_to is not None:
+                src = Path(_relative(src, Path(relative_to).resolve()))
+            ET.SubElement(sims, f"{{{OSP_NAMESPACE}}}Simulator",
+                          {"name": name, "source": src.as_posix(), "stepSize": repr(self.step)})
+        cons = ET.SubElement(root, f"{{{OSP_NAMESPACE}}}Connections")
+        for c in self.connections:
+            vc = ET.SubElement(cons, f"{{{OSP_NAMESPACE}}}VariableConnection")
+            ET.SubElement(vc, f"{{{OSP_NAMESPACE}}}Variable", {"simulator": c.source, "name": c.output})
+            ET.SubElement(vc, f"{{{OSP_NAMESPACE}}}Variable", {"simulator": c.target, "name": c.input})
+        ET.indent(root)
+        comment = f"<!-- {self.description} -->\n" if self.description else ""
+        return ('<?xml version="1.0" encoding="UTF-8"?>\n' + comment
+                + ET.tostring(root, encoding="unicode") + "\n")
+
+    def write_osp(self, path: Path, relative: bool = True) -> Path:
+        """Write ``to_osp_xml`` to ``path`` (FMU sources relative to its folder when ``relative``)."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(self.to_osp_xml(path.parent if relative else None), encoding="utf-8")
+        return path
+
+
+def _relative(target: Path, start: Path) -> str:
+    return os.path.relpath(target, start)
+
+
+def seat_occupant(kind: str, fmu_dir: Path, step: float = COSIM_STEP) -> SystemStructure:
+    """The seat FMU of ``kind`` and LumbarSpine.fmu (both in ``fmu_dir``): seat.az -> seat.az,
+    seat.Fz -> occupant.Fz; the seat's floor.az is the system's free input."""
+    seat = MODEL_IDENTIFIERS[kind]
+    d = Path(fmu_dir)
+    return SystemStructure(
+        {"seat": d / f"{seat}.fmu", "occupant": d / "LumbarSpine.fmu"},
+        (Connection("seat", "seat.az", "occupant", "seat.az"),
+         Connection("occupant", "seat.Fz", "seat", "occupant.Fz")),
+        step, free_inputs=(("seat", "floor.az"), ("occupant", "seat.ax")),
+        description=f"{seat} (the {kind} seat) coupled to LumbarSpine (the occupant), written by "
+                    "lumbar-fmu build. The floor acceleration is fed to seat.floor.az by the host "
+                    "(lumbar-fmu cosim overrides it).")

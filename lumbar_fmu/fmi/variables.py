@@ -1,0 +1,195 @@
+"""Every FMU's variables: names, units, descriptions and ranges (shared/spec/fmu-interface.md).
+
+One table per FMU (``lumbar_spine_variables``, ``seat_variables``) serves the FMU's registration of
+its variables, its parameter checks, the build's ``modelDescription.xml`` (units, min/max,
+descriptions), the hosts' output lists and the co-simulation's port checks, so none can drift from
+another. Pure data: no Numba here.
+"""
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+from functools import cache
+
+from seats.parameters import PARAMETERS, check_kind, values
+
+from ..model.assembly import design_occupant_mass
+from ..parameters import constants as C
+from ..parameters.anatomy import CONTRACT_JOINTS, GROUPS
+
+#: Unit definitions: name -> SI base-unit exponents.
+UNITS = {
+    "m/s2": {"m": 1, "s": -2},
+    "N": {"kg": 1, "m": 1, "s": -2},
+    "N.m": {"kg": 1, "m": 2, "s": -2},
+    "Pa": {"kg": 1, "m": -1, "s": -2},
+    "m": {"m": 1},
+    "m/s": {"m": 1, "s": -1},
+    "s": {"s": 1},
+    "J": {"kg": 1, "m": 2, "s": -2},
+    "kg": {"kg": 1},
+    "m2": {"m": 2},
+    "Hz": {"s": -1},
+    "N/m": {"kg": 1, "s": -2},
+    "N.s/m": {"kg": 1, "s": -1},
+    "1": {},
+}
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One FMU variable as the contract gives it."""
+
+    name: str
+    type: str  # Real, Integer, Boolean
+    causality: str  # input, parameter, output
+    variability: str  # continuous, fixed, discrete
+    description: str
+    unit: str | None = None
+    start: float | int | bool | None = None
+    min: float | None = None
+    max: float | None = None
+
+
+_G = C.MAX_SEAT_ACCELERATION
+#: LumbarSpine's injury and interface outputs: name, unit, description
+_OCCUPANT_OUTPUTS = (
+    ("T12L1.Fz_peak", "N", "running maximum of T12L1.Fz since t = 0"),
+    ("risk.T12L1", "1", "Weibull T12/L1 fracture probability at T12L1.Fz_peak, for the chosen subject"),
+    ("DRIz", "1", "Dynamic Response Index of the seat input so far (18: ~5 % risk; AEP-55 limit 17.7)"),
+    ("lumbar_load_peak", "N", "running maximum pelvis-lumbar compression (L5S1), 14 CFR 25.562 limit "
+                              f"{C.FAA_LUMBAR_LIMIT:.0f} N"),
+    ("iap.p", "Pa", "intra-abdominal pressure (gauge; 0 when iap is off)"),
+    ("seat.Fz", "N", "force the occupant exerts on the seat pan, positive down (for coupling)"),
+    ("torso.az", "m/s2", "upper torso vertical acceleration"),
+    ("pelvis.az", "m/s2", "pelvis vertical acceleration"),
+)
+
+
+@cache
+def lumbar_spine_variables() -> tuple[Variable, ...]:
+    """Every variable of LumbarSpine.fmu, in value-reference order."""
+    v = [
+        Variable("seat.az", "Real", "input", "continuous",
+                 "seat-pan vertical acceleration, kinematic (0 at rest, unless accelerometer_input), "
+                 f"positive up; accepted |a| <= {_G:.0f} m/s2 (500 g)", "m/s2", 0.0, -_G, _G),
+        Variable("seat.ax", "Real", "input", "continuous",
+                 "seat-pan fore-aft acceleration, positive forward (0 if unused)", "m/s2", 0.0, -_G, _G),
+        Variable("subject", "Integer", "parameter", "fixed", "subject: 1 = M50, 2 = F50, 3 = F85",
+                 None, 1, 1, 3),
+        Variable("activation", "Integer", "parameter", "fixed",
+                 "muscle activation: 0 = no active muscle, 1 = relaxed, 2 = tensed, 3 = custom (act.*)",
+                 None, 1, 0, 3),
+    ]
+    for g in GROUPS:
+        v.append(Variable(f"act.{g}", "Real", "parameter", "fixed",
+                          f"custom activation of muscle group {g} (activation = 3), 0 to 1", "1", 0.0,
+                          0.0, 1.0))
+    v += [
+        Variable("muscles", "Boolean", "parameter", "fixed",
+                 "active and passive musculature on (off: the bare osteoligamentous spine)", None, True),
+        Variable("iap", "Boolean", "parameter", "fixed", "intra-abdominal pressure on", None, True),
+        Variable("accelerometer_input", "Boolean", "parameter", "fixed",
+                 "inputs include gravity (+1 g at rest), as an accelerometer reads", None, False),
+        Variable("gravity", "Real", "parameter", "fixed", "gravitational acceleration", "m/s2",
+                 C.GRAVITY, 0.0, C.GRAVITY_MAX),
+    ]
+    for j in CONTRACT_JOINTS:
+        v += [
+            Variable(f"{j}.Fz", "Real", "output", "continuous",
+                     f"{j} axial force in the lower body's joint frame, compression positive", "N"),
+            Variable(f"{j}.Fx", "Real", "output", "continuous",
+                     f"{j} anteroposterior shear, anterior positive", "N"),
+            Variable(f"{j}.My", "Real", "output", "continuous", f"{j} flexion moment, flexion positive",
+                     "N.m"),
+        ]
+    v += [Variable(name, "Real", "output", "continuous", text, unit) for name, unit, text in _OCCUPANT_OUTPUTS]
+    for g in GROUPS:
+        v.append(Variable(f"muscle.{g}", "Real", "output", "continuous",
+                          f"tension of muscle group {g}, both sides (0 without muscles)", "N"))
+    v += [
+        Variable("valid", "Boolean", "output", "discrete",
+                 "true while every joint stays inside its law's valid compression range"),
+    ]
+    return tuple(v)
+
+
+#: modelIdentifier of each seat FMU
+MODEL_IDENTIFIERS = {"rigid": "SeatRigid", "cushion": "SeatCushion", "stroking": "SeatStroking",
+                     "suspension": "SeatSuspension"}
+#: the seat FMUs' parameters besides the seat's own: occupant load, payload, gravity
+SEAT_LOADING = ("occupant_static_load", "payload_mass", "gravity")
+
+
+def design_static_load() -> float:
+    """The design occupant's static force on the seat pan (N): the default occupant_static_load,
+    under which a seat FMU starts at rest (LumbarSpine's M50 static seat.Fz)."""
+    return design_occupant_mass() * C.GRAVITY
+
+
+def max_occupant_force() -> float:
+    """Largest occupant force accepted on the pan (N): 100 times the design occupant's weight."""
+    return 100.0 * design_static_load()
+
+
+@cache
+def seat_variables(kind: str) -> tuple[Variable, ...]:
+    """Every variable of the seat FMU of ``kind``, in value-reference order (ports ``floor.az`` and
+    ``occupant.Fz`` in; ``seat.az`` to LumbarSpine's ``seat.az``, ``seat.vz``, ``seat.z`` out; every
+    seat parameter with its range; the stroking seat's ``stroke_used``/``energy_absorbed``, every
+    seat but the rigid one ``bottomed``)."""
+    kind = check_kind(kind)
+    f_max = max_occupant_force()
+    defaults = values(kind, design_occupant_mass())
+    v = [
+        Variable("floor.az", "Real", "input", "continuous",
+                 f"floor/vehicle vertical acceleration, kinematic (0 at rest), positive up; accepted "
+                 f"|a| <= {_G:.0f} m/s2 (500 g)", "m/s2", 0.0, -_G, _G),
+        Variable("occupant.Fz", "Real", "input", "continuous",
+                 "occupant force on the seat pan, positive down (from LumbarSpine seat.Fz)", "N",
+                 design_static_load(), -f_max, f_max),
+    ]
+    for p in PARAMETERS[kind]:
+        v.append(Variable(p.name, "Real", "parameter", "fixed", f"{p.name.replace('_', ' ')}: {p.source}",
+                          p.unit, defaults[p.name], p.low, p.high))
+    v += [
+        Variable("occupant_static_load", "Real", "parameter", "fixed",
+                 "the occupant's static force on the pan, under which the seat starts at rest: "
+                 "LumbarSpine's static seat.Fz (default: the M50 occupant's; lumbar-fmu cosim sets "
+                 "it per subject)", "N",
+                 design_static_load(), 0.0, f_max),
+        Variable("payload_mass", "Real", "parameter", "fixed",
+                 "rigid mass moving with the pan, for the seat alone (0 when an occupant FMU is "
+                 "coupled)", "kg", 0.0, 0.0, 500.0),
+        Variable("gravity", "Real", "parameter", "fixed", "gravitational acceleration", "m/s2",
+                 C.GRAVITY, 0.0, C.GRAVITY_MAX),
+        Variable("extrapolate_occupant_force", "Boolean", "parameter", "fixed",
+                 "ramp occupant.Fz over each step at the rate of its last two values instead of "
+                 "holding it (first-order input extrapolation against the lag of explicit "
+                 "co-simulation)", None, True),
+        Variable("seat.az", "Real", "output", "continuous",
+                 "seat-pan vertical acceleration, kinematic, positive up (to LumbarSpine seat.az)",
+                 "m/s2"),
+        Variable("seat.vz", "Real", "output", "continuous",
+                 "seat-pan vertical velocity relative to the floor, positive up", "m/s"),
+        Variable("seat.z", "Real", "output", "continuous",
+                 "seat-pan displacement relative to the floor, positive up (negative: compressed)",
+                 "m"),
+        Variable("seat.force", "Real", "output", "continuous",
+                 "force of the seat element on the pan, positive up (the rigid seat: the floor's "
+                 "reaction on pan and occupant)", "N"),
+    ]
+    if kind == "stroking":
+        v += [
+            Variable("stroke_used", "Real", "output", "continuous", "energy-absorber stroke used", "m"),
+            Variable("energy_absorbed", "Real", "output", "continuous", "energy absorbed by the stroke", "J"),
+        ]
+    if kind != "rigid":
+        v.append(Variable("bottomed", "Boolean", "output", "discrete",
+                          "true while the seat is bottomed out or at an end stop"))
+    return tuple(v)
+
+
+def output_names(variables: Iterable, real_only: bool = False) -> list[str]:
+    """The outputs of a variable table, in value-reference order (``real_only``: the Real ones)."""
+    return [v.name for v in variables if v.causality == "output" and (v.type == "Real" or not real_only)]

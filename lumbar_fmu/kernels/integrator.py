@@ -1,0 +1,262 @@
+"""Fixed-step integrator (Numba): velocity Verlet, one force evaluation per step.
+
+Scheme (kick-drift-kick), per step of ``dt``::
+
+    v+ = v_n + dt/2 a_n            x_{n+1} = x_n + dt v+
+    a_{n+1} = a(x_{n+1}, v_n + dt a_n)       (damping sees a second-order velocity estimate)
+    v_{n+1} = v+ + dt/2 a_{n+1}
+
+It is second order, symplectic for the conservative part, and costs one evaluation per step (the
+last evaluation is reused as the first of the next step). Explicit: stable while
+``omega_max dt < 2`` for the stiffest joint mode and ``dt c / m < 2`` for the stiffest damper;
+``solve/timestep.py`` finds that limit and ``constants.DEFAULT_DT`` keeps half of it.
+
+Between the drift and the evaluation the first-order states advance exactly over the step: the
+muscle activations toward their targets (held over the step) and the passive tissue's Prony
+branches for the column length change of the step. The driver (seat pan, or the sacral
+displacement of the potted experiment) and the DRIz oscillator are integrated in the same loop
+from the input acceleration table; a seat's pan is stepped by the seats' own velocity-Verlet halves
+(``seats.elements.pan_drift``/``pan_kick``). The internal step is independent of any communication
+step.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from seats.elements import pan_drift, pan_kick
+
+from ..parameters.constants import MUSCLE_UPDATE_EVERY
+from .dynamics import evaluate
+from .layout import (
+    DRV_VX, DRV_VZ, DRV_X, DRV_Z, IACT, IDRI, IDRV, IMC, IQ, ISEAT, ISTEP, ITIS, ITIS_L, IV,
+    J_T12L1, MODE_POTTED, MP_TAU_ACT, MP_TAU_DEACT, MP_U, NG, NJ, NMC, NOUT, NPRONY, NQ, NSEAT,
+    NWORK, OPT_MODE, OPT_SACRUM_Z0, OUT_BOTTOM, OUT_COMPRESSION, OUT_DRI_X, OUT_ENERGY, OUT_FX,
+    OUT_FZ, OUT_IAP, OUT_MY, OUT_PAN_AZ, OUT_PELVIS_AZ, OUT_SEAT_ACC, OUT_SEAT_FEL, OUT_TORSO_AZ,
+    SACRUM, TR_BOTTOM, TR_DRI_XMAX, TR_ENERGY, TR_ENERGY_AT_PEAK, TR_MAX_COMPRESSION, TR_MAX_FX,
+    TR_MAX_MY, TR_MIN_FX, TR_MIN_FZ, TR_MIN_IAP, TR_MIN_MY, TR_PEAK_FX, TR_PEAK_FZ, TR_PEAK_IAP,
+    TR_PEAK_MY, TR_PELVIS_AZ, TR_SEAT_FEL, TR_T_FX, TR_T_FZ, TR_T_MY, TR_T_TORSO, TR_TORSO_AZ,
+)
+from .tissue import prony_factors, update_tissue
+
+
+@njit(cache=True, inline="always")
+def _signed_peaks(track: np.ndarray, x: float, t: float, i_peak: int, i_t: int, i_max: int,
+                  i_min: int) -> None:
+    """Fold ``x`` at time ``t`` into its value of largest magnitude (and its time), maximum and
+    minimum."""
+    if abs(x) > abs(track[i_peak]):
+        track[i_peak] = x
+        track[i_t] = t
+    if x > track[i_max]:
+        track[i_max] = x
+    if x < track[i_min]:
+        track[i_min] = x
+
+
+@njit(cache=True)
+def track_update(track: np.ndarray, out: np.ndarray, t: float, energy: float, dri_x: float) -> None:
+    """Fold the outputs at time ``t`` into the running peaks ``track``."""
+    for j in range(NJ):
+        fz = out[OUT_FZ + j]
+        if fz > track[TR_PEAK_FZ + j]:
+            track[TR_PEAK_FZ + j] = fz
+            track[TR_T_FZ + j] = t
+            if j == J_T12L1:
+                track[TR_ENERGY_AT_PEAK] = energy
+        if fz < track[TR_MIN_FZ + j]:
+            track[TR_MIN_FZ + j] = fz
+        _signed_peaks(track, out[OUT_FX + j], t, TR_PEAK_FX + j, TR_T_FX + j, TR_MAX_FX + j, TR_MIN_FX + j)
+        _signed_peaks(track, out[OUT_MY + j], t, TR_PEAK_MY + j, TR_T_MY + j, TR_MAX_MY + j, TR_MIN_MY + j)
+        c = out[OUT_COMPRESSION + j]
+        if c > track[TR_MAX_COMPRESSION + j]:
+            track[TR_MAX_COMPRESSION + j] = c
+    if dri_x > track[TR_DRI_XMAX]:
+        track[TR_DRI_XMAX] = dri_x
+    f = out[OUT_SEAT_FEL]
+    if f > track[TR_SEAT_FEL]:
+        track[TR_SEAT_FEL] = f
+    if out[OUT_BOTTOM] > track[TR_BOTTOM]:
+        track[TR_BOTTOM] = out[OUT_BOTTOM]
+    a = out[OUT_TORSO_AZ]
+    if abs(a) > abs(track[TR_TORSO_AZ]):
+        track[TR_TORSO_AZ] = a
+        track[TR_T_TORSO] = t
+    a = out[OUT_PELVIS_AZ]
+    if abs(a) > abs(track[TR_PELVIS_AZ]):
+        track[TR_PELVIS_AZ] = a
+    p = out[OUT_IAP]
+    if p > track[TR_PEAK_IAP]:
+        track[TR_PEAK_IAP] = p
+    if p < track[TR_MIN_IAP]:
+        track[TR_MIN_IAP] = p
+    track[TR_ENERGY] = energy
+
+
+@njit(cache=True)
+def max_compression(track: np.ndarray) -> float:
+    """Largest compression (m) any joint has reached (for the FMU's validity check)."""
+    m = track[TR_MAX_COMPRESSION]
+    for j in range(1, NJ):
+        if track[TR_MAX_COMPRESSION + j] > m:
+            m = track[TR_MAX_COMPRESSION + j]
+    return m
+
+
+@njit(cache=True)
+def copy_state(dst_y: np.ndarray, dst_track: np.ndarray, dst_acc: np.ndarray, dst_out: np.ndarray,
+               y: np.ndarray, track: np.ndarray, acc: np.ndarray, out: np.ndarray) -> None:
+    """Copy one integrator state into preallocated arrays."""
+    dst_y[:] = y
+    dst_track[:] = track
+    dst_acc[:] = acc
+    dst_out[:] = out
+
+
+@njit(cache=True)
+def place_driven(y: np.ndarray, opt: np.ndarray) -> None:
+    """Place the driven sacrum of the potted experiment at the driver's axial displacement."""
+    if opt[OPT_MODE] == MODE_POTTED:
+        y[IQ + 3 * SACRUM + 1] = opt[OPT_SACRUM_Z0] + y[DRV_Z]
+        y[IV + 3 * SACRUM + 1] = y[DRV_VZ]
+
+
+@njit(cache=True, inline="always")
+def advance_first_order(q: np.ndarray, act: np.ndarray, branch: np.ndarray, lengths: np.ndarray,
+                        strands: np.ndarray | None, mus: np.ndarray | None,
+                        tissue: np.ndarray | None, e_act: float, e_deact: float, decay: np.ndarray,
+                        gain: np.ndarray) -> None:
+    """One step of the first-order states: activations toward their targets (exact for a held
+    target; ``e_act``, ``e_deact`` = exp(-dt/tau)) and the passive tissue's Prony branches (exact for
+    a length linear over the step; factors of ``tissue.prony_factors``)."""
+    if strands.shape[0] > 0:
+        for g in range(NG):
+            u = mus[MP_U + g]
+            e = e_act if u > act[g] else e_deact
+            act[g] = u + (act[g] - u) * e
+    if tissue.shape[0] > 0:
+        update_tissue(q, tissue, branch, lengths, decay, gain)
+
+
+@njit(cache=True)
+def prime(y: np.ndarray, acc: np.ndarray, out: np.ndarray, a_z: float, mass: np.ndarray,
+          imass: np.ndarray, jg: np.ndarray, jl: np.ndarray, ties: np.ndarray, cps: np.ndarray,
+          opt: np.ndarray, strands: np.ndarray | None, mus: np.ndarray | None,
+          tissue: np.ndarray | None, iap: np.ndarray | None, seat: np.ndarray | None) -> None:
+    """Fill ``acc`` and ``out`` at the state ``y``; call once before the first ``advance``."""
+    place_driven(y, opt)
+    evaluate(y[IQ:IQ + NQ], y[IV:IV + NQ], y[IDRV:IDRV + 4], a_z, y[IACT:IACT + NG],
+             y[ITIS:ITIS + 2 * NPRONY], y[IMC:IMC + NMC], True, y[ISEAT:ISEAT + NSEAT], mass, imass,
+             jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, acc, out, np.empty(NWORK))
+    y[ISTEP] = 0.0
+    out[OUT_DRI_X] = y[IDRI]
+
+
+@njit(cache=True, error_model="numpy")
+def advance(y: np.ndarray, track: np.ndarray, acc: np.ndarray, out: np.ndarray, t0: float,
+            dt: float, n: int, ain: np.ndarray, mass: np.ndarray, imass: np.ndarray, jg: np.ndarray,
+            jl: np.ndarray, ties: np.ndarray, cps: np.ndarray, opt: np.ndarray,
+            strands: np.ndarray | None, mus: np.ndarray | None, tissue: np.ndarray | None,
+            iap: np.ndarray | None, seat: np.ndarray | None, dri_w: float, dri_z: float,
+            rec: np.ndarray, rec_stride: int) -> int:
+    """Advance the state ``y`` by ``n`` steps of ``dt`` (s) from time ``t0`` (s).
+
+    ``ain[k]`` = (az, ax): the kinematic driver acceleration (m/s^2) at ``t0 + k dt``, k = 0..n; a
+    table of one row holds that input over all ``n`` steps (zero-order hold).
+    ``acc`` and ``out`` hold the accelerations and outputs at the entry state (see ``prime``) and
+    are left at the exit state. Every ``rec_stride`` steps the outputs are copied into the next row
+    of ``rec`` (nothing when ``rec`` has no rows). Returns 0, or the 1-based step at which the state
+    stopped being finite. ``strands``, ``mus``, ``tissue``, ``iap``: all None (bare spine) or arrays.
+    ``seat``: None (the driver is the seat pan) or a seat's parameters (the driver is the floor and
+    the pan is integrated here with the occupant: the monolithic coupled solve).
+    """
+    two_zw = 2.0 * dri_z * dri_w
+    w2 = dri_w * dri_w
+    h = 0.5 * dt
+    nrec = rec.shape[0]
+    row = 0
+    drv = y[IDRV:IDRV + 4]
+    q = y[IQ:IQ + NQ]
+    v = y[IV:IV + NQ]
+    act = y[IACT:IACT + NG]
+    branch = y[ITIS:ITIS + 2 * NPRONY]
+    lengths = y[ITIS_L:ITIS_L + 2]
+    mcache = y[IMC:IMC + NMC]
+    seat_state = y[ISEAT:ISEAT + NSEAT]
+    vp = v.copy()
+    work = np.empty(NWORK)
+    held = ain.shape[0] == 1
+    decay = np.zeros(2 * NPRONY)
+    gain = np.zeros(2 * NPRONY)
+    e_act = 0.0
+    e_deact = 0.0
+    if strands is not None:
+        e_act = math.exp(-dt / mus[MP_TAU_ACT])
+        e_deact = math.exp(-dt / mus[MP_TAU_DEACT])
+        prony_factors(tissue, dt, decay, gain)
+    for k in range(n):
+        k0 = 0 if held else k
+        k1 = 0 if held else k + 1
+        a0z = ain[k0, 0]
+        a1z = ain[k1, 0]
+        fz_old = out[OUT_FZ + J_T12L1]
+        vz_old = y[DRV_VZ]
+        pan_old = out[OUT_PAN_AZ]
+        # kick + drift of the bodies; vp is the velocity estimate the dampers see at the new step
+        for i in range(NQ):
+            vh = v[i] + h * acc[i]
+            vp[i] = vh + h * acc[i]
+            v[i] = vh
+            q[i] += dt * vh
+        # driver (exact for piecewise-linear input acceleration up to O(dt^3) per step)
+        y[DRV_VZ] += h * a0z
+        y[DRV_VX] += h * ain[k0, 1]
+        y[DRV_Z] += dt * y[DRV_VZ]
+        y[DRV_X] += dt * y[DRV_VX]
+        y[DRV_VZ] += h * a1z
+        y[DRV_VX] += h * ain[k1, 1]
+        place_driven(y, opt)
+        # the seat pan relative to the floor: the seats' kick-drift, the absorber's stroke
+        v_seat_half = 0.0
+        if seat is not None:
+            v_seat_half = pan_drift(seat, seat_state, out[OUT_SEAT_ACC], dt)
+        # first-order states: activations toward their targets, Prony branches of the tissue
+        if strands is not None:
+            advance_first_order(q, act, branch, lengths, strands, mus, tissue, e_act, e_deact, decay,
+                                gain)
+        for i in range(NQ):
+            if imass[i] == 0.0:
+                vp[i] = v[i]
+        y[ISTEP] += 1.0
+        recompute = y[ISTEP] >= MUSCLE_UPDATE_EVERY
+        if recompute:
+            y[ISTEP] = 0.0
+        evaluate(q, vp, drv, a1z, act, branch, mcache, recompute, seat_state, mass, imass, jg, jl, ties,
+                 cps, opt, strands, mus, tissue, iap, seat, acc, out, work)
+        for i in range(NQ):
+            if imass[i] != 0.0:
+                v[i] += h * acc[i]
+        if seat is not None:
+            pan_kick(seat_state, v_seat_half, out[OUT_SEAT_ACC], dt)
+        # DRIz oscillator driven by the seat-pan acceleration (the input itself without a seat):
+        # x'' + 2 zeta w x' + w^2 x = a_pan, x = compression (m)
+        pan_new = out[OUT_PAN_AZ]
+        xa = pan_old - two_zw * y[IDRI + 1] - w2 * y[IDRI]
+        y[IDRI + 1] += h * xa
+        y[IDRI] += dt * y[IDRI + 1]
+        xa = pan_new - two_zw * (y[IDRI + 1] + h * xa) - w2 * y[IDRI]
+        y[IDRI + 1] += h * xa
+        t = t0 + (k + 1) * dt
+        energy = track[TR_ENERGY] + h * (fz_old * vz_old + out[OUT_FZ + J_T12L1] * y[DRV_VZ])
+        out[OUT_ENERGY] = energy
+        out[OUT_DRI_X] = y[IDRI]
+        track_update(track, out, t, energy, y[IDRI])
+        if not (abs(out[OUT_FZ + J_T12L1]) < 1e12 and abs(out[OUT_FZ]) < 1e12 and abs(q[0]) < 1e6):
+            return k + 1
+        if nrec > 0 and (k + 1) % rec_stride == 0 and row < nrec:
+            for i in range(NOUT):
+                rec[row, i] = out[i]
+            row += 1
+    return 0

@@ -1,0 +1,157 @@
+"""The one finite-difference tangent of the force kernel: the residual of the static problem, its
+Jacobian by central differences in one Numba call, and from them the tangent stiffness and damping
+matrices (the Newton iteration of ``equilibrium``, the linearisation of ``timestep`` and the
+stability check share it).
+
+The residual is the net generalized force (N, N, N m) on the free DOF of ``dynamics.evaluate`` at
+positions ``q`` and velocities ``v``, with the extra states at rest. Its unknowns ``x``: the
+positions ``q[solve]`` (or, with ``velocity``, the velocities ``v[solve]``), then ``n_h`` bending
+rest angles (the posture hold of ``equilibrium``), then the IAP reference-volume offset (mm of
+cavity height) when ``free_vref``.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from ..kernels.dynamics import evaluate
+from ..kernels.layout import (
+    IACT, IP_VREF, ISEAT, ITIS_L, IXS, JL_PHI0, NG, NMC, NOUT, NPRONY, NQ, NSEAT, NSTATE, NWORK,
+    OUT_IAP,
+)
+from ..kernels.tissue import column_length
+from ..model.assembly import Model
+
+
+@njit(cache=True)
+def _residual(x: np.ndarray, q0: np.ndarray, solve: np.ndarray, n_h: int, free_vref: bool,
+              velocity: bool, p_target: float, vref0: float, v_scale: float, xs: np.ndarray,
+              seat_state: np.ndarray, free: np.ndarray, mass: np.ndarray, imass: np.ndarray,
+              jg: np.ndarray, jl: np.ndarray, ties: np.ndarray, cps: np.ndarray, opt: np.ndarray,
+              strands: np.ndarray | None, mus: np.ndarray | None, tissue: np.ndarray | None,
+              iap: np.ndarray | None, seat: np.ndarray | None, r: np.ndarray, q: np.ndarray,
+              v: np.ndarray, jl_w: np.ndarray, iap_w: np.ndarray) -> None:
+    """Residual at the unknowns ``x`` into ``r``: net generalized forces on the ``free`` DOF, then
+    the IAP error (Pa) when the reference volume is an unknown."""
+    n_q = solve.size
+    q[:] = q0
+    v[:] = 0.0
+    for i in range(n_q):
+        if velocity:
+            v[solve[i]] = x[i]
+        else:
+            q[solve[i]] = x[i]
+    jl_w[:, :] = jl
+    for j in range(n_h):
+        jl_w[j, JL_PHI0] = x[n_q + j]
+    acc = np.zeros(NQ)
+    out = np.zeros(NOUT)
+    iap_w[:] = iap
+    if free_vref:
+        iap_w[IP_VREF] = vref0 + x[n_q + n_h] * v_scale
+    evaluate(q, v, np.zeros(4), 0.0, xs[:NG], xs[NG:NG + 2 * NPRONY], np.zeros(NMC), True,
+             seat_state, mass, imass, jg, jl_w, ties, cps, opt, strands, mus, tissue, iap_w, seat,
+             acc, out, np.empty(NWORK))
+    for i in range(free.size):
+        r[i] = acc[free[i]] * mass[free[i]]
+    if free_vref:
+        r[free.size] = out[OUT_IAP] - p_target
+
+
+@njit(cache=True)
+def residual_and_jacobian(x: np.ndarray, h: np.ndarray, q0: np.ndarray, solve: np.ndarray, n_h: int,
+                          free_vref: bool, velocity: bool, p_target: float, vref0: float,
+                          v_scale: float, xs: np.ndarray, seat_state: np.ndarray, free: np.ndarray,
+                          mass: np.ndarray, imass: np.ndarray, jg: np.ndarray, jl: np.ndarray,
+                          ties: np.ndarray, cps: np.ndarray, opt: np.ndarray,
+                          strands: np.ndarray | None, mus: np.ndarray | None,
+                          tissue: np.ndarray | None, iap: np.ndarray, seat: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+    """The residual at ``x`` and its Jacobian by central differences of steps ``h``: one call for a
+    whole Newton iteration (2 n + 1 force evaluations, no Python between them)."""
+    m = free.size + (1 if free_vref else 0)
+    n = x.size
+    f = np.zeros(m)
+    jac = np.zeros((m, n))
+    rp = np.zeros(m)
+    rm = np.zeros(m)
+    q = np.zeros(NQ)
+    v = np.zeros(NQ)
+    jl_w = jl.copy()
+    iap_w = iap.copy()
+    _residual(x, q0, solve, n_h, free_vref, velocity, p_target, vref0, v_scale, xs, seat_state, free,
+              mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, f, q, v, jl_w,
+              iap_w)
+    xw = x.copy()
+    for c in range(n):
+        xw[c] = x[c] + h[c]
+        _residual(xw, q0, solve, n_h, free_vref, velocity, p_target, vref0, v_scale, xs, seat_state,
+                  free, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, rp, q,
+                  v, jl_w, iap_w)
+        xw[c] = x[c] - h[c]
+        _residual(xw, q0, solve, n_h, free_vref, velocity, p_target, vref0, v_scale, xs, seat_state,
+                  free, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, rm, q,
+                  v, jl_w, iap_w)
+        xw[c] = x[c]
+        for i in range(m):
+            jac[i, c] = (rp[i] - rm[i]) / (2.0 * h[c])
+    return f, jac
+
+
+def kernel_arrays(model: Model) -> tuple:
+    """The model's arrays as the residual takes them: the IAP array is passed even for the bare
+    spine (the kernel reads it only with the musculature)."""
+    mass, imass, jg, _, ties, cps, opt, strands, mus, tissue, _, seat = model.arrays
+    return (mass, imass, jg, model.jl, ties, cps, opt, strands, mus, tissue, model.iap, seat)
+
+
+def rest_states(model: Model, q: np.ndarray) -> np.ndarray:
+    """The extra states (layout IXS...) at rest: activations at their targets, Prony branches
+    relaxed, the tissue columns' lengths at ``q``, the seat at its static displacement."""
+    xs = np.zeros(NSTATE - IXS)
+    xs[ISEAT - IXS:ISEAT - IXS + NSEAT] = model.seat_state()
+    xs[IACT - IXS:IACT - IXS + NG] = model.targets
+    for k in range(model.tissue.shape[0]):
+        xs[ITIS_L - IXS + k] = column_length(q, model.tissue, k)
+    return xs
+
+
+def _tangent(model: Model, q: np.ndarray, idx: np.ndarray | None, h: float, velocity: bool) -> np.ndarray:
+    if idx is None:
+        idx = np.flatnonzero(model.free > 0)
+    idx = np.asarray(idx, dtype=np.int64)
+    x0 = np.zeros(len(idx)) if velocity else q[idx].copy()
+    _, jac = residual_and_jacobian(x0, np.full(len(idx), h), q.copy(), idx, 0, False, velocity, 0.0,
+                                   0.0, 0.0, rest_states(model, q), model.seat_state(), idx,
+                                   *kernel_arrays(model))
+    return -jac
+
+
+def stiffness_matrix(model: Model, q: np.ndarray, idx: np.ndarray | None = None,
+                     h: float = 1e-8) -> np.ndarray:
+    """Tangent stiffness -dF/dq at rest at ``q`` on the DOF ``idx`` (default: the free DOF)."""
+    return _tangent(model, q, idx, h, False)
+
+
+def damping_matrix(model: Model, q: np.ndarray, idx: np.ndarray | None = None,
+                   h: float = 1e-6) -> np.ndarray:
+    """Tangent damping -dF/dv at rest at ``q`` on the DOF ``idx`` (default: the free DOF)."""
+    return _tangent(model, q, idx, h, True)
+
+
+def generalized_forces(model: Model, q: np.ndarray, jl: np.ndarray | None = None) -> np.ndarray:
+    """Net generalized force (N, N, N m per body) at rest at positions ``q``; zero on fixed DOF."""
+    acc, _ = forces_and_outputs(model, q, jl)
+    return acc
+
+
+def forces_and_outputs(model: Model, q: np.ndarray, jl: np.ndarray | None = None) -> tuple:
+    """Net generalized forces (times the masses: N, N, N m) and the kernel outputs at rest at ``q``."""
+    acc = np.zeros(NQ)
+    out = np.zeros(NOUT)
+    mass, imass, jg, _, ties, cps, opt, strands, mus, tissue, iap, seat = model.arrays
+    xs = rest_states(model, q)
+    evaluate(q, np.zeros(NQ), np.zeros(4), 0.0, xs[:NG], xs[NG:NG + 2 * NPRONY], np.zeros(NMC), True,
+             model.seat_state(), mass, imass, jg, model.jl if jl is None else jl, ties, cps, opt,
+             strands, mus, tissue, iap, seat, acc, out, np.empty(NWORK))
+    return acc * model.mass, out

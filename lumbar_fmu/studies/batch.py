@@ -1,0 +1,175 @@
+"""Batch runner: many cases through the same Numba core, one tidy table of inputs and responses.
+
+A case is a flat dict of inputs:
+
+- ``experiment``: ``seated`` (the occupant on ``pulse``; with a ``seat`` other than rigid the pulse
+  drives the floor) or ``subfailure`` (the study's potted-spine 3 mm sacral displacement, brief
+  section 9, here with the musculature and the IAP unless ``muscles`` is off);
+- ``subject``, ``activation``, ``muscles``, ``iap``;
+- ``pulse`` (a pulse spec; ``{g}`` in it is filled from the case's ``g``), ``pulse_scale``,
+  ``duration`` (s; default the pulse plus 150 ms, 40 ms for the potted spine), ``dt`` (the internal
+  step, s; default the model's);
+- ``seat`` and its parameters as ``seat.<name>``;
+- any of the 28 study variables (``parameters.study_variables``) by name.
+
+``run_cases`` returns a pandas DataFrame: one row per case, the inputs then the responses (peak,
+minimum and time of each joint's Fz, Fx and My; IAP peak and minimum; torso and pelvis
+acceleration peaks; T12/L1 risk; DRIz; lumbar load; seat stroke and energy; status). Models that
+are the same in several cases (a population or seat sweep) are built and equilibrated once per
+process and reset between cases; only the integration then runs per case.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+import math
+from collections import OrderedDict
+
+import numpy as np
+
+from .. import checks
+from ..analysis.risk import driz_from_peak, t12l1_risk
+from ..analysis.summary import track_peaks
+from ..errors import CaseError, LumbarFmuError, require
+from ..experiments.potted import sacral_input
+from ..experiments.pulses import parse_pulse
+from ..kernels.layout import (
+    J_L5S1, J_T12L1, NJ, SEAT_E, SEAT_P, TR_BOTTOM, TR_DRI_XMAX, TR_MAX_COMPRESSION, TR_MIN_IAP,
+    TR_PEAK_IAP, TR_PELVIS_AZ, TR_SEAT_FEL, TR_T_TORSO, TR_TORSO_AZ,
+)
+from ..model.occupant import DEFAULT_ACTIVATION, Occupant
+from ..model.study_parameters import model_parameters
+from ..parameters import constants as C
+from ..parameters.anatomy import CONTRACT_JOINTS, JOINT_NAMES
+from ..parameters.study_variables import study_variables
+from ..parameters.subjects import get_subject
+from ..solve.inputs import input_table
+from ..solve.simulation import Simulation
+
+__all__ = ["CaseError", "run_case", "run_cases"]
+
+EXPERIMENTS = ("seated", "subfailure")
+DEFAULTS = {"experiment": "seated", "subject": "M50", "activation": DEFAULT_ACTIVATION, "muscles": True,
+            "iap": True, "pulse": "halfsine:10g:100ms", "pulse_scale": 1.0, "seat": "rigid"}
+#: simulations kept per process (a model's arrays and its static equilibrium), least recently used out
+CACHE_SIZE = 64
+#: the potted spine's run (s): the sacral pulse (24 ms) and its rebound
+POTTED_DURATION = 0.040
+_VARIABLES = {v.name for v in study_variables()}
+_cache: "OrderedDict[tuple, Simulation]" = OrderedDict()
+_inputs_cache: "OrderedDict[tuple, tuple]" = OrderedDict()
+
+
+def _split(case: dict) -> tuple[dict, dict, dict]:
+    c = {**DEFAULTS, **case}
+    seat_params = {k[5:]: float(v) for k, v in c.items() if k.startswith("seat.")}
+    variables = {k: float(v) for k, v in c.items() if k in _VARIABLES}
+    return c, seat_params, variables
+
+
+def _simulation(c: dict, seat_params: dict, variables: dict) -> Simulation:
+    boundary = "seated" if c["experiment"] == "seated" else "potted"
+    dt = c.get("dt")
+    dt = None if dt is None or (isinstance(dt, float) and math.isnan(dt)) else float(dt)
+    key = (boundary, c["subject"], str(c["activation"]), bool(c["muscles"]), bool(c["iap"]), c["seat"],
+           tuple(sorted(seat_params.items())), tuple(sorted(variables.items())), dt)
+    sim = _cache.get(key)
+    if sim is not None:
+        _cache.move_to_end(key)
+        sim.reset()
+        return sim
+    joints, muscles, body = model_parameters(variables)
+    occ = Occupant(get_subject(c["subject"]).name, c["activation"], bool(c["muscles"]), bool(c["iap"]))
+    model = occ.model(boundary, joints=joints, muscle_params=muscles, body=body,
+                      seat=c["seat"] if boundary == "seated" else "rigid", seat_params=seat_params or None)
+    sim = Simulation(model, dt)
+    _cache[key] = sim
+    if len(_cache) > CACHE_SIZE:
+        _cache.popitem(last=False)
+    return sim
+
+
+def _inputs(c: dict, sim: Simulation) -> tuple[np.ndarray, float]:
+    spec = str(c["pulse"]) if c["experiment"] == "seated" else "sacral-3mm"
+    if "{" in spec:
+        spec = spec.format(**c)
+    key = (spec, float(c["pulse_scale"]), c.get("duration"), sim.dt, sim.accelerometer_input, sim.gravity)
+    hit = _inputs_cache.get(key)
+    if hit is None:
+        hit = _make_inputs(c, spec, sim)
+        hit[0].flags.writeable = False  # shared between the cases that use it
+        _inputs_cache[key] = hit
+        if len(_inputs_cache) > 4 * CACHE_SIZE:
+            _inputs_cache.popitem(last=False)
+    return hit
+
+
+def _make_inputs(c: dict, spec: str, sim: Simulation) -> tuple[np.ndarray, float]:
+    if c["experiment"] == "subfailure":
+        duration = float(c.get("duration", POTTED_DURATION))
+        return sacral_input(C.POTTED_SUBFAILURE_D, duration, sim.dt)[1], duration
+    p = parse_pulse(spec)
+    duration = checks.in_range("duration", c.get("duration", p.duration + C.RUN_TAIL), 0.0,
+                               C.MAX_DURATION, "s", error=CaseError, low_open=True)
+    scale = float(c["pulse_scale"])
+    _, ain = input_table(lambda t: scale * p.az(t), lambda t: scale * p.ax(t), duration, sim.dt)
+    checks.accelerations(ain[:, 0], ain[:, 1], f"case pulse {spec}")
+    ain[:, 0] = sim.kinematic(ain[:, 0])
+    return ain, duration
+
+
+def run_case(case: dict) -> dict:
+    """Responses of one case (see the module docstring)."""
+    c, seat_params, variables = _split(case)
+    if c["experiment"] not in EXPERIMENTS:
+        raise CaseError(f"unknown experiment {c['experiment']!r}: accepted {', '.join(EXPERIMENTS)}")
+    sim = _simulation(c, seat_params, variables)
+    ain, duration = _inputs(c, sim)
+    status = sim.advance(ain)
+    if status:
+        raise CaseError(f"the state stopped being finite at step {status} (t = {status * sim.dt:.4g} s): "
+                        "the model is unstable for these inputs")
+    tr = sim.track
+    y = sim.state.y
+    out: dict = {}
+    peaks = track_peaks(tr)
+    for name in CONTRACT_JOINTS:
+        j = JOINT_NAMES.index(name)
+        # column names: the peak of each load is "<joint>.<load>_peak", the rest keep their key
+        out.update({f"{name}.{k}_peak" if k in ("Fz", "Fx", "My") else f"{name}.{k}": peaks[k][j]
+                    for k in peaks})
+    seated = c["experiment"] == "seated"
+    peak = float(peaks["Fz"][J_T12L1])
+    out.update({
+        "iap_peak": tr[TR_PEAK_IAP], "iap_min": tr[TR_MIN_IAP],
+        "torso_az_peak": tr[TR_TORSO_AZ] if seated else math.nan,
+        "t_torso_az": tr[TR_T_TORSO] if seated else math.nan,
+        "pelvis_az_peak": tr[TR_PELVIS_AZ] if seated else math.nan,
+        "risk_T12L1": float(t12l1_risk(peak, c["subject"])),
+        "DRIz": driz_from_peak(float(tr[TR_DRI_XMAX])) if seated else math.nan,
+        "lumbar_load_peak": peaks["Fz"][J_L5S1],
+        "max_compression_mm": float(np.max(tr[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ])) * 1e3,
+        "seat_stroke_m": y[SEAT_P], "seat_energy_J": y[SEAT_E],
+        "seat_force_peak": tr[TR_SEAT_FEL] if c["seat"] != "rigid" else math.nan,
+        "seat_bottomed": bool(tr[TR_BOTTOM] > 0.5),
+        "duration_s": duration, "dt_s": sim.dt, "status": 0,
+    })
+    return {k: (float(v) if isinstance(v, (np.floating, float)) else v) for k, v in out.items()}
+
+
+def run_cases(cases: list[dict], progress: Callable | None = None) -> object:
+    """Run ``cases`` in this process; returns a DataFrame with the inputs and the responses.
+    ``progress``: an optional callable called with the number of cases finished so far."""
+    pd = require("pandas", "studies")
+
+    rows = []
+    for i, case in enumerate(cases):
+        try:
+            res = run_case(case)
+            err = ""
+        except (LumbarFmuError, ValueError, RuntimeError) as exc:  # one bad case must not lose the others
+            res, err = {"status": -1}, f"{type(exc).__name__}: {exc}"
+        rows.append({**case, **res, "error": err})
+        if progress is not None:
+            progress(i + 1)
+    return pd.DataFrame(rows)
+

@@ -1,0 +1,142 @@
+"""Running many cases: serially here, or on Dask (``dask.distributed``), with the results written
+incrementally to Parquet so that an interrupted study restarted with the same arguments skips the
+finished cases and loses nothing.
+
+``execute(cases, out_dir, scheduler=...)``:
+
+- the cases are cut into chunks of ``chunk`` consecutive cases; each finished chunk is written at
+  once to ``out_dir/parts/part-NNNNN.parquet`` (through a temporary file and an atomic rename, so a
+  kill never leaves half a part);
+- ``out_dir/manifest.json`` fingerprints the case list: a restart with other arguments into the
+  same folder is refused instead of mixing two studies;
+- on a restart only the chunks without a part file run;
+- ``scheduler``: ``"serial"`` (this process), ``None`` (a ``LocalCluster`` on this machine, one
+  single-threaded worker process per core) or the address of a running scheduler
+  (``tcp://host:8786``); the workers need lumbar-fmu installed;
+- a progress bar (tqdm, on stderr) counts the cases while it runs;
+- at the end the parts are gathered into ``out_dir/results.parquet``, sorted by case.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+from ..errors import StudyError, require
+from .batch import run_cases
+
+__all__ = ["DEFAULT_CHUNK", "StudyError", "execute", "fingerprint"]
+
+#: cases per chunk: a task of ~0.5 s on one core, so that Dask's per-task cost (~1 ms) stays small
+DEFAULT_CHUNK = 100
+
+
+def fingerprint(cases: list[dict]) -> str:
+    """SHA-256 of the case list (what a restart must match)."""
+    blob = json.dumps(cases, sort_keys=True, default=str).encode("utf-8")
+    return hashlib.sha256(blob).hexdigest()
+
+
+def _prepare(cases: list[dict], out_dir: Path, chunk: int, meta: dict) -> list[int]:
+    parts = out_dir / "parts"
+    parts.mkdir(parents=True, exist_ok=True)
+    manifest = out_dir / "manifest.json"
+    fp = fingerprint(cases)
+    if manifest.is_file():
+        old = json.loads(manifest.read_text(encoding="utf-8"))
+        if old.get("fingerprint") != fp or old.get("chunk") != chunk:
+            raise StudyError(f"{out_dir} holds the results of another study ({old.get('n_cases')} cases, "
+                             f"{old.get('study', '?')}): use another --out folder or delete it")
+    else:
+        manifest.write_text(json.dumps({"fingerprint": fp, "chunk": chunk, "n_cases": len(cases), **meta},
+                                       indent=2), encoding="utf-8")
+    for tmp in parts.glob("*.tmp"):
+        tmp.unlink()
+    n_chunks = (len(cases) + chunk - 1) // chunk
+    return [i for i in range(n_chunks) if not (parts / f"part-{i:05d}.parquet").is_file()]
+
+
+def _write_part(df: object, path: Path) -> None:
+    tmp = path.with_suffix(".tmp")
+    df.to_parquet(tmp, index=False)
+    os.replace(tmp, path)
+
+
+def _chunk_task(cases: list[dict]):
+    """What a worker runs: one chunk of cases (module-level so that Dask can pickle it)."""
+    return run_cases(cases)
+
+
+def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None = None, workers: int | None = None,
+            chunk: int = DEFAULT_CHUNK, progress: bool = True, meta: dict | None = None) -> tuple:
+    """Run ``cases`` (see ``batch``) and return all results as a DataFrame (also written to
+    ``out_dir/results.parquet``). Returns ``(df, info)``; ``info`` has the wall time, the cases
+    run now and the cases found finished from an earlier run."""
+    pd = require("pandas", "studies")
+    tqdm = require("tqdm", "studies").tqdm
+
+    out_dir = Path(out_dir)
+    for k, c in enumerate(cases):
+        c.setdefault("case", k)
+    pending = _prepare(cases, out_dir, chunk, meta or {})
+    parts = out_dir / "parts"
+    chunks = {i: cases[i * chunk:(i + 1) * chunk] for i in pending}
+    n_pending = sum(len(c) for c in chunks.values())
+    bar = tqdm(total=len(cases), initial=len(cases) - n_pending, unit="case", disable=not progress,
+               file=sys.stderr, desc=meta.get("study", "cases") if meta else "cases", smoothing=0.1)
+    t0 = time.perf_counter()
+    t_ready = t0
+    workers_used = 1
+    try:
+        if scheduler == "serial":
+            for i, cs in chunks.items():
+                _write_part(run_cases(cs), parts / f"part-{i:05d}.parquet")
+                bar.update(len(cs))
+        elif chunks:
+            distributed = require("distributed", "studies")
+            Client, LocalCluster, as_completed = (distributed.Client, distributed.LocalCluster,
+                                                  distributed.as_completed)
+
+            cluster = None
+            if scheduler is None:
+                n = workers or os.cpu_count() or 1
+                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                       dashboard_address=None, silence_logs=40)
+                client = Client(cluster)
+            else:
+                try:
+                    client = Client(scheduler, timeout=30)
+                except OSError as exc:
+                    raise StudyError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
+            try:
+                client.wait_for_workers(1, timeout=120)
+                workers_used = len(client.scheduler_info()["workers"])
+                t_ready = time.perf_counter()
+                futures = {client.submit(_chunk_task, cs, key=f"lumbar-chunk-{i}-{fingerprint(cs)[:12]}",
+                                         pure=False): i for i, cs in chunks.items()}
+                for fut in as_completed(futures):
+                    i = futures[fut]
+                    _write_part(fut.result(), parts / f"part-{i:05d}.parquet")
+                    bar.update(len(chunks[i]))
+            finally:
+                client.close()
+                if cluster is not None:
+                    cluster.close()
+    finally:
+        bar.close()
+    wall = time.perf_counter() - t0
+    files = sorted(parts.glob("part-*.parquet"))
+    df = pd.concat([pd.read_parquet(f) for f in files], ignore_index=True) if files else pd.DataFrame()
+    if len(df):
+        df = df.sort_values("case", kind="stable").reset_index(drop=True)
+    if len(df) != len(cases) or (len(df) and df["case"].duplicated().any()):
+        raise StudyError(f"{out_dir}: {len(df)} result rows for {len(cases)} cases")
+    df.to_parquet(out_dir / "results.parquet", index=False)
+    run_s = t0 + wall - t_ready
+    return df, {"wall_s": wall, "startup_s": t_ready - t0, "cases_run": n_pending,
+                "cases_resumed": len(cases) - n_pending, "workers": workers_used, "chunk": chunk,
+                "cases_per_min": (n_pending / wall * 60.0) if n_pending and wall > 0 else None,
+                "cases_per_min_after_startup": (n_pending / run_s * 60.0) if n_pending and run_s > 0 else None}

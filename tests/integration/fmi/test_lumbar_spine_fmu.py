@@ -1,0 +1,359 @@
+"""LumbarSpine.fmu built from scratch in this session, in real FMI hosts."""
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+from fmu_host import HEADER, Host, in_subprocess, json_line
+
+from lumbar_fmu.experiments.seated import run
+from lumbar_fmu.fmi.fmpy_run import OUTPUTS, simulate_pulse
+from lumbar_fmu.kernels.layout import OUT_FZ
+from lumbar_fmu.parameters.anatomy import CONTRACT_JOINTS, JOINT_NAMES
+
+PULSE = "halfsine:10g:100ms"
+
+
+def test_validates_with_no_messages(lumbar_fmu_path):
+    from fmpy.validation import validate_fmu
+
+    assert validate_fmu(str(lumbar_fmu_path)) == []
+
+
+def test_model_description_has_units_and_structure(lumbar_fmu_path):
+    from fmpy import read_model_description
+
+    md = read_model_description(str(lumbar_fmu_path))
+    assert md.coSimulation.modelIdentifier == "LumbarSpine"
+    assert md.coSimulation.canGetAndSetFMUstate and md.coSimulation.canSerializeFMUstate
+    reals = [v for v in md.modelVariables if v.type == "Real"]
+    assert reals and all(v.unit for v in reals)
+    assert all(v.description for v in md.modelVariables)
+    outputs = [v for v in md.modelVariables if v.causality == "output"]
+    assert len(md.initialUnknowns) == len(outputs) == len(md.outputs)
+    names = {v.name for v in md.modelVariables}
+    contract = {"seat.az", "seat.ax", "subject", "activation", "muscles", "iap", "accelerometer_input",
+                "gravity", "T12L1.Fz_peak", "risk.T12L1", "DRIz", "lumbar_load_peak", "iap.p",
+                "seat.Fz", "torso.az", "pelvis.az"}
+    contract |= {f"{j}.{k}" for j in CONTRACT_JOINTS for k in ("Fz", "Fx", "My")}
+    contract |= {f"act.{g}" for g in ("EXTOBL", "INTOBL", "RECTABD", "THMULT", "LUMULT", "LOPLU",
+                                       "ILPLU", "LOPTH", "ILPTH", "PSOAS", "QULUM")}
+    assert contract <= names
+    units = {v.name: v.unit for v in reals}
+    assert units["T12L1.Fz"] == "N" and units["T12L1.My"] == "N.m" and units["seat.az"] == "m/s2"
+    assert units["iap.p"] == "Pa" and units["risk.T12L1"] == "1"
+    params = [v for v in md.modelVariables if v.causality == "parameter" and v.type != "Boolean"]
+    assert all(v.min is not None and v.max is not None for v in params)
+    assert float(md.defaultExperiment.stopTime) > 0
+
+
+@pytest.fixture(scope="module")
+def api_run():
+    return run(PULSE, duration=0.25)
+
+
+def test_fmpy_matches_python_api(lumbar_fmu_path, api_run):
+    # 0.1 ms communication step: the held input lags by 0.05 ms at most
+    res = simulate_pulse(lumbar_fmu_path, PULSE, stop_time=0.25, output_interval=1e-4)
+    scale = api_run.t12l1_peak
+    for name in CONTRACT_JOINTS:
+        api = np.interp(res["time"], api_run.time, api_run.joint(name, "Fz"))
+        assert np.max(np.abs(res[f"{name}.Fz"] - api)) <= 0.005 * scale, name
+        assert np.max(res[f"{name}.Fz"]) == pytest.approx(api_run.peak[name]["Fz"], rel=0.005)
+    assert res["T12L1.Fz_peak"][-1] == pytest.approx(api_run.t12l1_peak, rel=0.005)
+    assert res["risk.T12L1"][-1] == pytest.approx(api_run.risk_t12l1, rel=0.01)
+    assert res["DRIz"][-1] == pytest.approx(api_run.driz, rel=0.005)
+    # 1 ms communication step: peaks still within 0.5 %
+    res1 = simulate_pulse(lumbar_fmu_path, PULSE, stop_time=0.25, output_interval=1e-3)
+    for name in CONTRACT_JOINTS:
+        assert np.max(res1[f"{name}.Fz"]) == pytest.approx(api_run.peak[name]["Fz"], rel=0.005), name
+
+
+def test_static_outputs_at_rest(lumbar_fmu_path):
+    api = run("halfsine:0g:10ms", duration=0.01)
+    h = Host(lumbar_fmu_path, "rest")
+    try:
+        for name in CONTRACT_JOINTS:
+            assert h.get(f"{name}.Fz") == pytest.approx(api.static[OUT_FZ + JOINT_NAMES.index(name)],
+                                                         rel=1e-9)
+        t0 = {n: h.get(n) for n in OUTPUTS if n != "valid"}
+        for _ in range(200):  # 0.2 s at zero input
+            h.step(1e-3)
+        for name in CONTRACT_JOINTS:
+            assert h.get(f"{name}.Fz") == pytest.approx(t0[f"{name}.Fz"], rel=0.01)
+        assert h.get("seat.Fz") == pytest.approx(t0["seat.Fz"], rel=1e-6)
+        assert h.get("T12L1.Fz_peak") == pytest.approx(t0["T12L1.Fz"], rel=0.01)
+        assert bool(h.get("valid")) is True
+    finally:
+        h.close()
+
+
+def _drive(h, n, pulse=PULSE, h_step=1e-3, names=("T12L1.Fz", "L5S1.Fz", "T12L1.Fz_peak", "DRIz")):
+    from lumbar_fmu.experiments.pulses import parse_pulse
+
+    p = parse_pulse(pulse)
+    out = []
+    for _ in range(n):
+        h.set("seat.az", float(p.az(h.t)))
+        h.step(h_step)
+        out.append([h.get(k) for k in names])
+    return np.array(out)
+
+
+def test_two_instances_are_independent(lumbar_fmu_path):
+    a = Host(lumbar_fmu_path, "a", start_values={"subject": 1})
+    b = Host(lumbar_fmu_path, "b", start_values={"subject": 3})
+    try:
+        ra, rb = [], []
+        for _ in range(150):  # interleaved
+            ra.append(_drive(a, 1)[0])
+            rb.append(_drive(b, 1)[0])
+    finally:
+        a.close()
+        b.close()
+    solo_a = Host(lumbar_fmu_path, "solo_a", start_values={"subject": 1})
+    solo_b = Host(lumbar_fmu_path, "solo_b", start_values={"subject": 3})
+    try:
+        sa, sb = _drive(solo_a, 150), _drive(solo_b, 150)
+    finally:
+        solo_a.close()
+        solo_b.close()
+    assert np.array_equal(np.array(ra), sa) and np.array_equal(np.array(rb), sb)
+    assert not np.array_equal(sa, sb)  # different subjects do differ
+
+
+def test_reset_rerun_bit_identical(lumbar_fmu_path):
+    h = Host(lumbar_fmu_path, "reset")
+    try:
+        first = _drive(h, 120)
+        h.fmu.reset()
+        h.t = 0.0
+        h.initialize({})
+        second = _drive(h, 120)
+    finally:
+        h.close()
+    assert np.array_equal(first, second)
+
+
+def test_state_save_restore_and_serialise(lumbar_fmu_path):
+    h = Host(lumbar_fmu_path, "state")
+    try:
+        _drive(h, 60)
+        s = h.fmu.getFMUstate()
+        blob = h.fmu.serializeFMUstate(s)
+        t_saved = h.t
+        cont1 = _drive(h, 60)
+        h.fmu.setFMUstate(s)
+        h.t = t_saved
+        cont2 = _drive(h, 60)
+        s2 = h.fmu.deSerializeFMUstate(blob)
+        h.fmu.setFMUstate(s2)
+        h.t = t_saved
+        cont3 = _drive(h, 60)
+        h.fmu.freeFMUstate(s)
+        h.fmu.freeFMUstate(s2)
+    finally:
+        h.close()
+    assert np.array_equal(cont1, cont2)
+    assert np.array_equal(cont1, cont3)
+    # the peak tracked after the restore includes the pre-save history, not a fresh start
+    assert cont2[0, 2] >= cont1[0, 2] - 1e-12
+
+
+def test_variable_communication_steps(lumbar_fmu_path, api_run):
+    h = Host(lumbar_fmu_path, "var")
+    try:
+        from lumbar_fmu.experiments.pulses import parse_pulse
+
+        p = parse_pulse(PULSE)
+        rng = np.random.default_rng(1)
+        while h.t < 0.25 - 1e-12:
+            step = min(float(rng.choice([1e-4, 3.7e-4, 1e-3, 2.3e-3])), 0.25 - h.t)
+            h.set("seat.az", float(p.az(h.t + 0.5 * step)))  # mid-step sample of the input
+            h.step(step)
+        assert h.get("T12L1.Fz_peak") == pytest.approx(api_run.t12l1_peak, rel=0.01)
+    finally:
+        h.close()
+
+
+def test_nan_input_error_status_host_survives(lumbar_fmu_path):
+    r = in_subprocess("""
+    h = Host(FMU_PATH, "nan")
+    h.step(1e-3)
+    h.set("seat.az", math.nan)
+    status = None
+    try:
+        h.step(1e-3)
+    except Exception as e:
+        status = str(e)
+    h.set("seat.az", 0.0)
+    after = h.get("T12L1.Fz")
+    big = None
+    h.set("seat.az", 1e5)
+    try:
+        h.step(1e-3)
+    except Exception as e:
+        big = str(e)
+    h.close()
+    print(json.dumps({"status": status, "big": big, "after": after, "log": [m for _, _, m in h.log]}))
+    """, lumbar_fmu_path, HEADER)
+    assert r["status"] and ("2" in r["status"] or "discard" in r["status"].lower()
+                            or "error" in r["status"].lower())
+    assert any("NaN" in m and "seat.az" in m for m in r["log"])
+    assert r["big"] is not None and any("500 g" in m for m in r["log"])
+    assert math_isfinite(r["after"])
+
+
+def math_isfinite(x):
+    import math
+
+    return math.isfinite(x)
+
+
+def test_bad_parameters_and_call_order(lumbar_fmu_path):
+    r = in_subprocess("""
+    out = {}
+    h = Host(FMU_PATH, "bad", init=False)
+    try:
+        h.step(1e-3)
+        out["early_step"] = "ok"
+    except Exception as e:
+        out["early_step"] = str(e)
+    h.fmu.setupExperiment(startTime=0.0)
+    h.fmu.enterInitializationMode()
+    h.set("subject", 7)
+    h.fmu.exitInitializationMode()
+    try:
+        h.step(1e-3)
+        out["bad_subject_step"] = "ok"
+    except Exception as e:
+        out["bad_subject_step"] = str(e)
+    h.close()
+    g = Host(FMU_PATH, "gap")
+    g.step(1e-3)
+    try:
+        g.fmu.doStep(currentCommunicationPoint=0.5, communicationStepSize=1e-3)
+        out["gap"] = "ok"
+    except Exception as e:
+        out["gap"] = str(e)
+    g.set("subject", 2)  # parameter after initialisation: ignored with an error message
+    out["subject_after_init"] = g.get("subject")
+    g.step(1e-3)
+    out["still_stepping"] = g.get("T12L1.Fz")
+    g.close()
+    out["log"] = [m for _, _, m in h.log] + [m for _, _, m in g.log]
+    print(json.dumps(out))
+    """, lumbar_fmu_path, HEADER)
+    assert r["early_step"] != "ok"
+    assert r["bad_subject_step"] != "ok"
+    assert r["gap"] != "ok"
+    assert r["subject_after_init"] == 1
+    log = "\n".join(r["log"])
+    assert "subject = 7" in log and "1 (M50), 2 (F50), 3 (F85)" in log
+    assert "exit_initialization_mode first" in log
+    assert "steps must follow each other" in log
+    assert "fixed after initialisation" in log
+    assert math_isfinite(r["still_stepping"])
+
+
+def test_libcosim_matches_fmpy(lumbar_fmu_path):
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimManipulator import CosimManipulator
+    from libcosimpy.CosimObserver import CosimObserver
+    from libcosimpy.CosimSlave import CosimLocalSlave
+
+    from lumbar_fmu.experiments.pulses import parse_pulse
+
+    log_output_level(CosimLogLevel.ERROR)
+    p = parse_pulse(PULSE)
+    dt = 1e-3
+    ex = CosimExecution.from_step_size(step_size=int(round(dt * 1e9)))
+    idx = ex.add_local_slave(CosimLocalSlave(fmu_path=str(lumbar_fmu_path), instance_name="spine"))
+    manip = CosimManipulator.create_override()
+    ex.add_manipulator(manip)
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(obs)
+    vr = {v.name.decode(): v.reference for v in ex.slave_variables(idx)}
+    names = [f"{j}.Fz" for j in CONTRACT_JOINTS]
+    hist = []
+    for k in range(250):
+        manip.slave_real_values(idx, [vr["seat.az"]], [float(p.az(k * dt))])
+        assert ex.step()
+        hist.append(obs.last_real_values(idx, [vr[n] for n in names]))
+    hist = np.array(hist)
+    res = simulate_pulse(lumbar_fmu_path, PULSE, stop_time=0.25, output_interval=dt)
+    for i, n in enumerate(names):
+        assert np.max(hist[:, i]) == pytest.approx(np.max(res[n]), rel=0.01), n
+        # same histories within 1 % of the peak (libcosim's observer reads after each step)
+        assert np.max(np.abs(hist[:, i] - res[n][1:251])) <= 0.01 * np.max(res[n]), n
+
+
+def _ecos_available():
+    try:
+        import ecospy.lib  # noqa: F401
+    except OSError as exc:  # libtbb12 missing
+        return str(exc)
+    return None
+
+
+@pytest.mark.skipif(_ecos_available() is not None, reason=f"ecospy cannot load: {_ecos_available()} "
+                    "(install Debian libtbb12)")
+def test_ecospy_in_process(lumbar_fmu_path):
+    r = in_subprocess(f"""
+    import json
+    from ecospy.EcosSimulation import EcosSimulation
+    from ecospy.EcosSimulationStructure import EcosSimulationStructure
+    from lumbar_fmu.experiments.pulses import parse_pulse
+    p = parse_pulse({PULSE!r})
+    ss = EcosSimulationStructure()
+    ss.add_model("spine", FMU_PATH)
+    sim = EcosSimulation(structure=ss, step_size=1e-3)
+    sim.init()
+    peak = 0.0
+    for k in range(250):
+        sim.set_real("spine::seat.az", float(p.az(k * 1e-3)))
+        sim.step()
+        peak = max(peak, sim.get_real("spine::T12L1.Fz"))
+    out = {{"peak": peak, "tracked": sim.get_real("spine::T12L1.Fz_peak")}}
+    sim.terminate()
+    print(json.dumps(out))
+    """, lumbar_fmu_path)
+    res = simulate_pulse(lumbar_fmu_path, PULSE, stop_time=0.25)
+    assert r["peak"] == pytest.approx(np.max(res["T12L1.Fz"]), rel=0.01)
+    assert r["tracked"] == pytest.approx(res["T12L1.Fz_peak"][-1], rel=0.01)
+
+
+@pytest.mark.skipif(_ecos_available() is not None, reason="ecospy cannot load (install libtbb12)")
+def test_ecospy_proxyfmu_out_of_process(lumbar_fmu_path):
+    from lumbar_fmu.fmi.hosts import proxyfmu_environment
+
+    env = proxyfmu_environment()
+    code = textwrap.dedent("""
+    import json
+    from ecospy.EcosSimulation import EcosSimulation
+    from ecospy.EcosSimulationStructure import EcosSimulationStructure
+    ss = EcosSimulationStructure()
+    ss.add_model("spine", "proxyfmu://localhost?file=" + FMU_PATH)
+    sim = EcosSimulation(structure=ss, step_size=1e-3)
+    sim.init()
+    for k in range(50):
+        sim.set_real("spine::seat.az", 49.0)
+        sim.step()
+    out = {"fz": sim.get_real("spine::T12L1.Fz"), "peak": sim.get_real("spine::T12L1.Fz_peak")}
+    sim.terminate()
+    print(json.dumps(out))
+    """).replace("FMU_PATH", repr(str(lumbar_fmu_path)))
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, env=env)
+    assert p.returncode == 0, p.stderr[-3000:]
+    r = json_line(p.stdout)
+    h = Host(lumbar_fmu_path, "ref")
+    try:
+        for _ in range(50):
+            h.set("seat.az", 49.0)
+            h.step(1e-3)
+        assert r["fz"] == pytest.approx(h.get("T12L1.Fz"), rel=1e-9)
+        assert r["peak"] == pytest.approx(h.get("T12L1.Fz_peak"), rel=1e-9)
+    finally:
+        h.close()

@@ -1,0 +1,213 @@
+"""Seat FMUs in real hosts: validation, a seat alone in fmpy, bad input, the seat-occupant
+co-simulation in libcosim against the monolithic solve, and the nested FMU (fmucontainer)."""
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from fmu_host import HEADER, in_subprocess
+
+from lumbar_fmu.experiments.pulses import parse_pulse
+from lumbar_fmu.experiments.seated import run
+from lumbar_fmu.fmi.cosim import COSIM_STEP, CosimError, cosim
+from lumbar_fmu.fmi.variables import MODEL_IDENTIFIERS, design_static_load
+from lumbar_fmu.model.assembly import design_occupant_mass
+from seats.parameters import KINDS, values
+from seats.parameters import STANDARD_GRAVITY as GRAVITY
+
+PULSES = ["faa-27.562-b1", "halfsine:10g:100ms"]
+
+
+@pytest.fixture(scope="module")
+def monolithic():
+    return {(p, k): run(p, seat=k).to_json() for p in PULSES for k in KINDS}
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_seat_fmu_validates_with_units(fmu_dir, kind):
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+
+    path = fmu_dir / f"{MODEL_IDENTIFIERS[kind]}.fmu"
+    assert validate_fmu(str(path)) == []
+    md = read_model_description(str(path))
+    assert md.coSimulation.modelIdentifier == MODEL_IDENTIFIERS[kind]
+    names = {v.name: v for v in md.modelVariables}
+    for port, causality in (("floor.az", "input"), ("occupant.Fz", "input"), ("seat.az", "output"),
+                            ("seat.vz", "output"), ("seat.z", "output")):
+        assert names[port].causality == causality
+    for v in md.modelVariables:
+        if v.type == "Real":
+            assert v.unit, v.name
+    for p in values(kind, design_occupant_mass()):
+        assert names[p].causality == "parameter" and names[p].min is not None
+    if kind == "stroking":
+        assert {"stroke_used", "energy_absorbed", "bottomed"} <= set(names)
+
+
+def test_model_identifiers_are_unique():
+    ids = list(MODEL_IDENTIFIERS.values()) + ["LumbarSpine"]
+    assert len(set(ids)) == len(ids)
+
+
+def _sine_input(t, amp, f):
+    sig = np.zeros(len(t), dtype=[("time", float), ("floor.az", float)])
+    sig["time"] = t
+    sig["floor.az"] = amp * np.sin(2 * np.pi * f * t)
+    return sig
+
+
+def test_suspension_fmu_alone_rests_and_resonates(fmu_dir):
+    # the seat alone in fmpy, a rigid payload on it: flat at rest, then the SDOF resonance peak
+    from fmpy import simulate_fmu
+
+    v = values("suspension", design_occupant_mass())
+    payload = v["sprung_mass"] - v["pan_mass"]
+    path = str(fmu_dir / "SeatSuspension.fmu")
+    common = dict(output_interval=1e-3, output=["seat.az", "seat.z", "seat.force"],
+                  start_values={"payload_mass": payload, "occupant_static_load": 0.0, "occupant.Fz": 0.0})
+    t = np.arange(0.0, 1.0 + 1e-9, 1e-3)
+    rest = simulate_fmu(path, stop_time=1.0, input=_sine_input(t, 0.0, 1.0), **common)
+    static = -v["sprung_mass"] * GRAVITY / (v["sprung_mass"] * (2 * np.pi * v["natural_frequency"]) ** 2)
+    assert np.ptp(rest["seat.z"]) < 1e-9 and rest["seat.z"][0] == pytest.approx(static, rel=1e-6)
+    assert np.max(np.abs(rest["seat.az"])) < 1e-6
+    f = v["natural_frequency"]
+    t = np.arange(0.0, 6.0 + 1e-9, 1e-3)
+    amp = 0.05 * GRAVITY
+    res = simulate_fmu(path, stop_time=6.0, input=_sine_input(t, amp, f), **common)
+    tail = res["time"] > 4.0
+    w = 2 * np.pi * f
+    basis = np.column_stack([np.sin(w * res["time"][tail]), np.cos(w * res["time"][tail])])
+    coef, *_ = np.linalg.lstsq(basis, res["seat.az"][tail], rcond=None)
+    z = v["damping_ratio"]
+    analytic = math.sqrt(1 + (2 * z) ** 2) / (2 * z)  # |T| at r = 1
+    # fmpy holds the input over each 1 ms step: a 0.5 ms lag, no amplitude change at 3 Hz
+    assert math.hypot(*coef) / amp == pytest.approx(analytic, rel=0.01)
+
+
+def test_seat_fmu_bad_parameter_and_nan_input(fmu_dir):
+    r = in_subprocess("""
+    out = {}
+    h = Host(FMU_PATH, "bad", init=False)
+    h.initialize({"limit_load_g": 50.0})
+    try:
+        h.step(1e-3)
+        out["step"] = "ok"
+    except Exception as e:
+        out["step"] = str(e)
+    h.close()
+    g = Host(FMU_PATH, "nan")
+    g.step(1e-3)
+    g.set("floor.az", math.nan)
+    try:
+        g.step(1e-3)
+        out["nan"] = "ok"
+    except Exception as e:
+        out["nan"] = str(e)
+    g.set("floor.az", 0.0)
+    out["after"] = g.get("seat.z")
+    g.close()
+    out["log"] = [m for _, _, m in h.log + g.log]
+    print(json.dumps(out))
+    """, fmu_dir / "SeatStroking.fmu", HEADER)
+    assert r["step"] != "ok" and r["nan"] != "ok"
+    log = "\n".join(r["log"])
+    assert "limit_load_g = 50.0 outside the accepted range 2-40" in log
+    assert "floor.az = nan: NaN or infinite" in log
+    assert math.isfinite(r["after"])
+
+
+def test_static_load_mismatch_is_reported(fmu_dir):
+    r = in_subprocess("""
+    h = Host(FMU_PATH, "mismatch", start_values={"occupant_static_load": 100.0})
+    h.step(1e-3)
+    h.close()
+    print(json.dumps({"log": [m for _, _, m in h.log]}))
+    """, fmu_dir / "SeatSuspension.fmu", HEADER)
+    assert any("set it to the occupant's static seat.Fz" in m for m in r["log"])
+    # the default static load is the M50 occupant's static seat force
+    from lumbar_fmu.fmi.cosim import static_seat_force
+
+    assert design_static_load() == pytest.approx(static_seat_force("M50", "relaxed"), rel=1e-9)
+
+
+# -- co-simulation in libcosim -------------------------------------------------------------------
+@pytest.mark.parametrize("pulse", PULSES)
+@pytest.mark.parametrize("kind", KINDS)
+def test_cosim_matches_monolithic_at_the_documented_step(fmu_dir, monolithic, kind, pulse):
+    r = cosim(pulse, kind, step=COSIM_STEP, fmu_dir=fmu_dir).to_json()
+    ref = monolithic[(pulse, kind)]
+    assert r["peak"]["T12L1"]["Fz"] == pytest.approx(ref["peak"]["T12L1"]["Fz"], rel=0.02)
+    assert r["peak"]["L5S1"]["Fz"] == pytest.approx(ref["peak"]["L5S1"]["Fz"], rel=0.02)
+    assert r["DRIz"] == pytest.approx(ref["DRIz"], rel=0.02)
+    if kind == "stroking":
+        assert r["seat"]["stroke_used_m"] == pytest.approx(ref["seat"]["stroke_used_m"], rel=0.02)
+    # the same JSON keys as run
+    for key in ("peak", "risk", "DRIz", "lumbar_load_peak", "subject", "activation"):
+        assert key in r
+    assert r["risk"]["T12L1"] == pytest.approx(ref["risk"]["T12L1"], rel=0.1)
+
+
+def test_cosim_too_long_a_step_fails_cleanly(fmu_dir):
+    # the light cushion top makes explicit coupling unstable at 1 ms: an FMU error, not a crash
+    with pytest.raises(CosimError, match="failed: an FMU reported an error"):
+        cosim("faa-27.562-b1", "cushion", step=1e-3, fmu_dir=fmu_dir)
+    with pytest.raises(CosimError, match="outside the accepted range"):
+        cosim("faa-27.562-b1", "cushion", step=0.5, fmu_dir=fmu_dir)
+
+
+def test_cli_cosim_json(fmu_dir, cli_env):
+    p = subprocess.run([sys.executable, "-m", "lumbar_fmu.cli", "cosim", "--pulse", "halfsine:8g:80ms",
+                        "--seat", "suspension", "--fmu-dir", str(fmu_dir), "--json"],
+                       capture_output=True, text=True, env=cli_env, timeout=300)
+    assert p.returncode == 0, p.stderr
+    j = json.loads(p.stdout)
+    assert j["seat"]["name"] == "suspension" and j["cosim"]["engine"] == "libcosim"
+    assert j["cosim"]["step_s"] == COSIM_STEP and j["peak"]["T12L1"]["Fz"] > 0
+
+
+# -- nested FMU ----------------------------------------------------------------------------------
+@pytest.mark.parametrize("kind", KINDS)
+def test_nested_fmu_validates_and_matches(fmu_dir, monolithic, kind):
+    from fmpy import read_model_description, simulate_fmu
+    from fmpy.validation import validate_fmu
+
+    path = fmu_dir / f"LumbarSpine{kind.capitalize()}.fmu"
+    assert validate_fmu(str(path)) == []
+    md = read_model_description(str(path))
+    assert all(v.unit for v in md.modelVariables if v.type == "Real" and v.causality != "local"), \
+        [v.name for v in md.modelVariables if v.type == "Real" and not v.unit]
+    names = {v.name for v in md.modelVariables}
+    assert {"floor.az", "T12L1.Fz", "risk.T12L1", "DRIz", "seat.z", "lumbarspine.subject"} <= names
+    for pulse in PULSES:
+        p = parse_pulse(pulse)
+        stop = p.duration + 0.150
+        h = 1e-3
+        t = np.arange(0.0, stop + h / 2, h)
+        sig = np.zeros(len(t), dtype=[("time", float), ("floor.az", float), ("floor.ax", float)])
+        sig["time"] = t
+        sig["floor.az"] = p.az(t)
+        res = simulate_fmu(str(path), stop_time=stop, output_interval=h, input=sig,
+                           output=["T12L1.Fz", "L5S1.Fz", "DRIz"])
+        ref = monolithic[(pulse, kind)]
+        assert float(np.max(res["T12L1.Fz"])) == pytest.approx(ref["peak"]["T12L1"]["Fz"], rel=0.02)
+        assert float(np.max(res["L5S1.Fz"])) == pytest.approx(ref["peak"]["L5S1"]["Fz"], rel=0.02)
+        assert float(res["DRIz"][-1]) == pytest.approx(ref["DRIz"], rel=0.02)
+
+
+def test_many_instantiations_in_one_process(fmu_dir):
+    # pythonfmu 0.7 drops a reference to the entry module's globals at every instantiation
+    # (lumbar_fmu_bootstrap.pin_globals): without the fix the second libcosim execution failed
+    r = in_subprocess("""
+    from lumbar_fmu.fmi.cosim import cosim
+    peaks = [cosim("halfsine:10g:50ms", ["rigid", "stroking"][i % 2], fmu_dir=DIR, duration=0.02,
+                   step=1e-3).to_json()["peak"]["T12L1"]["Fz"] for i in range(6)]
+    hosts = [Host(DIR + "/SeatRigid.fmu", f"s{i}") for i in range(20)]
+    for h in hosts:
+        h.step(1e-3)
+        h.close()
+    print(json.dumps({"peaks": peaks}))
+    """.replace("DIR", repr(str(fmu_dir))), fmu_dir, HEADER)
+    assert len(r["peaks"]) == 6 and r["peaks"][0] == pytest.approx(r["peaks"][2], rel=1e-12)
