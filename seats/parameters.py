@@ -16,7 +16,8 @@ and returns the flat array the kernels take (``elements.py``).
 
 Two parameters default to a *design mass*: the stroking seat's ``effective_mass`` (the mass its
 limit load is rated for) and the suspension's ``sprung_mass`` (the mass its spring and damper are
-tuned for) are, unless set, the design occupant's seat-borne mass plus the seat's own moving mass.
+tuned for) are, unless set, the design occupant's seat-borne mass plus the seat's default moving
+mass (a design value: changing ``pan_mass`` alone does not retune the seat).
 The design occupant is the caller's to give (``design_mass``, kg): ``lumbar_fmu`` passes its M50
 occupant model's seat-borne mass; a seat alone takes what it carries.
 """
@@ -125,7 +126,7 @@ def values(kind: str, design_mass: float | None = None, **overrides) -> dict[str
         if design_mass is None:
             raise SeatError(f"seat {kind} parameter {name}: give it, or the design occupant mass "
                             "(kg) it defaults from")
-        out[name] = check_range(name, float(design_mass) + out["pan_mass"], p.low, p.high, p.unit,
+        out[name] = check_range(name, float(design_mass) + params["pan_mass"].value, p.low, p.high, p.unit,
                                 f"seat {kind} parameter (design mass + pan mass) ")
     return {name: out[name] for name in params}
 

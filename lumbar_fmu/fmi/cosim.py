@@ -112,11 +112,13 @@ def static_seat_force(subject: "str | int", activation: object) -> float:
 def cosim(pulse: "str | Pulse" = "faa-25.562-b1", seat: str = "stroking", subject: "str | int" = "M50",
           activation: str = DEFAULT_ACTIVATION, *, step: float = COSIM_STEP,
           duration: float | None = None, fmu_dir: "str | Path | None" = None,
-          seat_params: dict | None = None) -> CosimResult:
+          seat_params: dict | None = None, extrapolate: bool = True) -> CosimResult:
     """Run the seat FMU of ``seat`` and LumbarSpine.fmu in libcosim with ``pulse`` on the floor.
 
     ``fmu_dir``: a folder written by ``lumbar-fmu build`` (default: build into a temporary one).
-    ``seat_params`` set the seat FMU's parameters (names and ranges of ``seats.parameters``)."""
+    ``seat_params`` set the seat FMU's parameters (names and ranges of ``seats.parameters``);
+    ``extrapolate``: the seat FMU's ``extrapolate_occupant_force`` (ramp the occupant force over
+    each step at the rate of its last two values, against the lag of explicit coupling)."""
     require("libcosimpy", "cosim")
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
@@ -160,6 +162,7 @@ def cosim(pulse: "str | Pulse" = "faa-25.562-b1", seat: str = "stroking", subjec
     ex.real_initial_value(i_seat, vr_seat["occupant_static_load"], static_seat_force(subj.name, activation))
     for name, value in (seat_params or {}).items():
         ex.real_initial_value(i_seat, vr_seat[name], float(value))
+    ex.boolean_initial_value(i_seat, vr_seat["extrapolate_occupant_force"], bool(extrapolate))
     manip = CosimManipulator.create_override()
     ex.add_manipulator(manip)
     obs = CosimObserver.create_time_series(buffer_size=n + 2)

@@ -34,8 +34,8 @@ def plain(x: object):
 class FmuMachine:
     """Mode, parameters and inputs of one FMU instance. ``log(msg, level)`` reports to the host."""
 
-    #: largest communication step accepted (s)
-    MAX_STEP = 10.0
+    #: communication steps accepted (s): shorter than 1 ns is below any time resolution of the model
+    MIN_STEP, MAX_STEP = 1e-9, 10.0
     #: the FMU's modelIdentifier (names its serialised states)
     model_identifier = "FMU"
     #: sizes of the arrays of its state (checked when a blob is read)
@@ -134,6 +134,9 @@ class FmuMachine:
         if var is None:
             self._log(f"set {name}: no such variable", "error")
             return
+        if var.causality not in ("input", "parameter"):
+            self._log(f"set {name}: an {var.causality} cannot be set; the value is ignored", "error")
+            return
         if var.causality == "parameter" and self.mode not in ("instantiated", "initialization"):
             self._log(f"set {name}: parameters are fixed after initialisation (mode {self.mode}); "
                       "the value is ignored", "error")
@@ -193,9 +196,9 @@ class FmuMachine:
         if not (math.isfinite(current_time) and abs(current_time - now) <= 1e-9 * max(1.0, abs(now))):
             raise FmuCallError(f"do_step from t = {current_time!r} s but the FMU is at t = {now:.9g} s; "
                                "steps must follow each other (roll back with fmi2SetFMUstate)")
-        if not (math.isfinite(step_size) and 0.0 < step_size <= self.MAX_STEP):
+        if not (math.isfinite(step_size) and self.MIN_STEP <= step_size <= self.MAX_STEP):
             raise FmuCallError(f"communication step {step_size!r} s outside the accepted range "
-                               f"0-{self.MAX_STEP:g} s")
+                               f"{self.MIN_STEP:g} to {self.MAX_STEP:g} s")
         self._step(step_size)
         return True
 
@@ -211,8 +214,10 @@ class FmuMachine:
 
     def set_state(self, state: dict) -> None:
         """Restore a snapshot of ``get_state`` (or of ``state_from_bytes``)."""
+        if isinstance(state, dict) and "rejected" in state:
+            raise FmuCallError(f"the serialised state was rejected: {state['rejected']}")
         if not isinstance(state, dict) or "meta" not in state or "arrays" not in state:
-            raise FmuCallError("set_fmu_state: not a state of this FMU")
+            raise FmuCallError("not a state of this FMU")
         meta = state["meta"]
         self.values.update(meta["values"])
         if meta["built_for"] != self._built_for:

@@ -50,12 +50,18 @@ TORSO_PITCH_INERTIA = 0.33
 # (mesentery, peritoneum, abdominal wall) by spring-dampers to each lumbar vertebra T12-L5 and, through
 # the pelvic floor, to the pelvis. Its weight is therefore shared between the spine (via the ties) and
 # the pelvis (via the pelvic floor), and it lags the skeleton in an impact as a wobbling mass.
-#: Abdominal soft-tissue mass (kg). Brief section 2 (~8.6 kg); equals the IAP fluid volume
-#: 8.67e-3 m^3 x 993.36 kg/m^3 = 8.61 kg of brief section 5.
-ABDOMEN_MASS = 8.6
+#: Initial abdominal volume (m^3) and its fluid's density (kg/m^3): brief section 5 (95 % water,
+#: 5 % air). The abdominal contents are that fluid.
+IAP_VOLUME = 8.67e-3
+IAP_DENSITY = 993.36
+#: Abdominal soft-tissue mass (kg): the IAP fluid, 8.67e-3 m^3 x 993.36 kg/m^3 = 8.612 kg (brief
+#: section 5), the "about 8.6 kg of abdominal contents" of brief section 2.
+ABDOMEN_MASS = IAP_VOLUME * IAP_DENSITY
 #: Abdominal-contents centroid (m, model frame). *Chosen*: the abdominal cavity centroid lies about
 #: 7 cm anterior of the lumbar vertebral bodies (L3 CG x = 0.0174) and midway between the pelvic floor
-#: and the diaphragm (T12/L1 level), i.e. near the L2/L3 disc height.
+#: and the diaphragm (T12/L1 level), i.e. near the L2/L3 disc height. Its height places the body
+#: but changes no output: the ties act at the vertebral CGs and keep their rest vectors, and the
+#: mass carries no moment (tests/unit/model/test_assembly.py shows the invariance).
 ABDOMEN_X = 0.09
 ABDOMEN_Z = 0.10
 #: Vertical natural frequency of the abdominal mass on its ties (Hz). *Chosen*: the visceral mode of
@@ -268,9 +274,8 @@ ELR_SF = 1.0  # scales the viscous (Prony) terms: energy loss ratio
 # --------------------------------------------------------------------------------------------------
 # Intra-abdominal pressure (brief section 5)
 # --------------------------------------------------------------------------------------------------
-#: Initial abdominal volume (m^3), fluid density (kg/m^3): brief section 5.
-IAP_VOLUME = 8.67e-3
-IAP_DENSITY = 993.36
+#: The abdominal volume and fluid density (IAP_VOLUME, IAP_DENSITY) are given with the abdominal
+#: mass above.
 #: Elastic compliance of the abdomen from E and nu (brief section 5): bulk modulus K = E/(3(1-2 nu)).
 IAP_E = 78.96e3
 IAP_NU = 0.33

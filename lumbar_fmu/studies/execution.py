@@ -71,7 +71,8 @@ def _chunk_task(cases: list[dict]):
 
 
 def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None = None, workers: int | None = None,
-            chunk: int = DEFAULT_CHUNK, progress: bool = True, meta: dict | None = None) -> tuple:
+            chunk: int = DEFAULT_CHUNK, progress: bool = True, meta: dict | None = None,
+            connect_timeout: float = 30.0) -> tuple:
     """Run ``cases`` (see ``batch``) and return all results as a DataFrame (also written to
     ``out_dir/results.parquet``). Returns ``(df, info)``; ``info`` has the wall time, the cases
     run now and the cases found finished from an earlier run."""
@@ -108,8 +109,8 @@ def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None =
                 client = Client(cluster)
             else:
                 try:
-                    client = Client(scheduler, timeout=30)
-                except OSError as exc:
+                    client = Client(scheduler, timeout=connect_timeout)
+                except (OSError, TimeoutError) as exc:
                     raise StudyError(f"cannot reach the Dask scheduler at {scheduler}: {exc}") from None
             try:
                 client.wait_for_workers(1, timeout=120)

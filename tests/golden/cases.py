@@ -80,6 +80,30 @@ def _tetanus(args: dict) -> dict:
     return {"T12L1_tetanic": tetanic_force(args["subject"])}
 
 
+def _seat_alone(args: dict) -> dict:
+    from lumbar_fmu.experiments.pulses import parse_pulse
+    from seats.alone import O_BOTTOM, O_EABS, O_FEL, O_PAN_AZ, O_S, O_STROKE, O_V, SeatAlone
+
+    seat = SeatAlone(args["kind"], payload=args["payload"])
+    t = np.arange(0.0, 0.2 + 1e-9, 1e-4)
+    out = seat.run(t, parse_pulse(args["pulse"]).az(t))
+    return {"s0": seat.s0, "s_min": out[:, O_S].min(), "v_min": out[:, O_V].min(),
+            "pan_az_peak": out[:, O_PAN_AZ].max(), "force_peak": out[:, O_FEL].max(),
+            "force_final": out[-1, O_FEL], "stroke": out[:, O_STROKE].max(), "energy": out[:, O_EABS].max(),
+            "bottomed": out[:, O_BOTTOM].max()}
+
+
+def _weibayes(args: dict) -> dict:
+    from lumbar_fmu.experiments.weibayes import analysis
+
+    out = {}
+    for name, c in analysis(**args)["curves"].items():
+        out.update({f"{name}.scale": c["scale_N"], f"{name}.ci_low": c["ci95_N"][0],
+                    f"{name}.ci_high": c["ci95_N"][1], f"{name}.difference_pct": c["difference_pct"],
+                    f"{name}.tetanic_T12L1": c["tetanic_T12L1_N"]})
+    return out
+
+
 def _fmu(args: dict, fmu_path) -> dict:
     from lumbar_fmu.fmi.fmpy_run import simulate_pulse
 
@@ -110,6 +134,10 @@ def compute(name: str, fmu_path=None) -> dict[str, float]:
         out = _potted(args)
     elif kind == "tetanus":
         out = _tetanus(args)
+    elif kind == "weibayes":
+        out = _weibayes(args)
+    elif kind == "seat-alone":
+        out = _seat_alone(args)
     else:
         out = _fmu(args, fmu_path)
     return {k: float(v) for k, v in out.items()}

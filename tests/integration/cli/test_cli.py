@@ -2,6 +2,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -136,3 +137,72 @@ def test_seats_listing(cli_env):
     for params in j["seats"].values():
         for q in params:
             assert q["low"] <= q["value"] <= q["high"] and q["unit"] and q["source"]
+
+
+def test_demo(cli_env, tmp_path):
+    p = cli("demo", "--out", str(tmp_path / "demo"), env=cli_env)
+    assert "T12/L1 fracture risk (M50)" in p.stdout and "DRIz" in p.stdout
+    j = json.loads((tmp_path / "demo" / "demo.json").read_text())
+    assert set(j["peak"]) == set(CONTRACT_JOINTS) and 0 < j["risk"]["T12L1"] < 1
+    assert (tmp_path / "demo" / "demo.png").read_bytes()[:4] == b"\x89PNG"
+    assert (tmp_path / "demo" / "LumbarSpine.fmu").stat().st_size > 10_000
+
+
+def test_build_writes_every_fmu_and_system(cli_env, tmp_path):
+    j = json.loads(cli("build", "--out", str(tmp_path), "--json", env=cli_env).stdout)
+    names = sorted(Path(f).name for f in j["fmus"])
+    assert names == sorted(["LumbarSpine.fmu", "SeatRigid.fmu", "SeatCushion.fmu", "SeatStroking.fmu",
+                            "SeatSuspension.fmu", "LumbarSpineRigid.fmu", "LumbarSpineCushion.fmu",
+                            "LumbarSpineStroking.fmu", "LumbarSpineSuspension.fmu"]
+                           + ["OspSystemStructure.xml"] * 4)
+    assert all(Path(f).is_file() for f in j["fmus"])
+
+
+def test_weibayes_json_is_the_api_analysis(cli_env):
+    from lumbar_fmu.experiments.weibayes import analysis
+
+    j = json.loads(cli("weibayes", "--json", env=cli_env).stdout)
+    api = analysis()
+    for name, c in api["curves"].items():
+        assert j["curves"][name]["scale_N"] == pytest.approx(c["scale_N"], rel=1e-12)
+    text = cli("weibayes", env=cli_env).stdout
+    assert "male_2010" in text and "Weibayes" in text
+
+
+def test_units_accelerometer_input_and_dt(cli_env, tmp_path):
+    g = tmp_path / "g.csv"
+    g.write_text("time,az\n0,0\n0.04,10\n0.08,0\n")
+    si = tmp_path / "si.csv"
+    si.write_text("time,az\n0,0\n0.04,98.0665\n0.08,0\n")
+    acc = tmp_path / "acc.csv"
+    acc.write_text("time,az\n0,9.80665\n0.04,107.87315\n0.08,9.80665\n0.2,9.80665\n")
+    run_g = json.loads(cli("run", "--pulse", str(g), "--units", "g", "--json", env=cli_env).stdout)
+    run_si = json.loads(cli("run", "--pulse", str(si), "--json", env=cli_env).stdout)
+    run_acc = json.loads(cli("run", "--pulse", str(acc), "--accelerometer-input", "--duration", "0.23",
+                             "--json", env=cli_env).stdout)
+    assert run_g["peak"]["T12L1"]["Fz"] == pytest.approx(run_si["peak"]["T12L1"]["Fz"], rel=1e-12)
+    assert run_acc["peak"]["T12L1"]["Fz"] == pytest.approx(run_si["peak"]["T12L1"]["Fz"], rel=1e-9)
+    fine = json.loads(cli("run", "--pulse", str(si), "--dt", "2.5e-5", "--json", env=cli_env).stdout)
+    assert fine["dt_s"] == 2.5e-5 and run_si["dt_s"] == 5e-5
+    assert fine["peak"]["T12L1"]["Fz"] == pytest.approx(run_si["peak"]["T12L1"]["Fz"], rel=1e-3)
+
+
+def test_interrupt_exits_130_and_keeps_the_parts(cli_env, tmp_path):
+    import signal
+    import time
+
+    spec = tmp_path / "s.toml"
+    spec.write_text('pulse = "halfsine:{g}g:80ms"\ng = [2, 4, 6, 8, 10, 12, 14, 16, 18, 20]\n'
+                    'subjects = ["M50", "F50", "F85"]\nduration = 0.2\n')
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "lumbar_fmu.cli", "sweep", str(spec), "--out", str(out),
+                             "--serial", "--chunk", "1", "--no-plots"], env=cli_env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and not list((out / "parts").glob("part-*.parquet")):
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "interrupted; finished parts are kept" in err and "Traceback" not in err
+    assert list((out / "parts").glob("part-*.parquet"))

@@ -1,4 +1,5 @@
 """LumbarSpine.fmu built from scratch in this session, in real FMI hosts."""
+import math
 import subprocess
 import sys
 import textwrap
@@ -177,84 +178,111 @@ def test_variable_communication_steps(lumbar_fmu_path, api_run):
         h.close()
 
 
-def test_nan_input_error_status_host_survives(lumbar_fmu_path):
+#: FMI 2.0 status codes
+OK, DISCARD, FATAL = 0, 2, 4
+
+
+def test_bad_input_is_discarded_and_the_host_survives(lumbar_fmu_path):
     r = in_subprocess("""
+    def status(call):
+        try:
+            call()
+            return 0
+        except Exception as e:
+            return e.status
     h = Host(FMU_PATH, "nan")
     h.step(1e-3)
     h.set("seat.az", math.nan)
-    status = None
-    try:
-        h.step(1e-3)
-    except Exception as e:
-        status = str(e)
+    nan = status(lambda: h.step(1e-3))
     h.set("seat.az", 0.0)
     after = h.get("T12L1.Fz")
-    big = None
     h.set("seat.az", 1e5)
-    try:
-        h.step(1e-3)
-    except Exception as e:
-        big = str(e)
+    big = status(lambda: h.step(1e-3))
+    h.set("seat.az", 0.0)
+    tiny = status(lambda: h.fmu.doStep(currentCommunicationPoint=h.t, communicationStepSize=5e-324))
+    ok = status(lambda: h.step(1e-3))
     h.close()
-    print(json.dumps({"status": status, "big": big, "after": after, "log": [m for _, _, m in h.log]}))
+    print(json.dumps({"nan": nan, "big": big, "tiny": tiny, "ok": ok, "after": after,
+                      "log": [m for _, _, m in h.log]}))
     """, lumbar_fmu_path, HEADER)
-    assert r["status"] and ("2" in r["status"] or "discard" in r["status"].lower()
-                            or "error" in r["status"].lower())
-    assert any("NaN" in m and "seat.az" in m for m in r["log"])
-    assert r["big"] is not None and any("500 g" in m for m in r["log"])
-    assert math_isfinite(r["after"])
-
-
-def math_isfinite(x):
-    import math
-
-    return math.isfinite(x)
+    assert r["nan"] == DISCARD and r["big"] == DISCARD and r["tiny"] == DISCARD and r["ok"] == OK
+    log = "\n".join(r["log"])
+    assert "input seat.az = nan: NaN or infinite" in log
+    assert "input seat.az (kinematic) = 1e+05 m/s2 is beyond the accepted 4903 m/s2 (500 g)" in log
+    assert "communication step 5e-324 s outside the accepted range 1e-09 to 10 s" in log
+    assert math.isfinite(r["after"])
 
 
 def test_bad_parameters_and_call_order(lumbar_fmu_path):
+    # pythonfmu 0.7 turns any Python exception into fmi2Fatal: a bad parameter stops the instance at
+    # exitInitializationMode with fmi2Fatal and its reason; the host terminates and frees it and
+    # goes on with other instances. Refused calls that can be ignored are logged and ignored.
     r = in_subprocess("""
+    def status(call):
+        try:
+            call()
+            return 0
+        except Exception as e:
+            return e.status
     out = {}
     h = Host(FMU_PATH, "bad", init=False)
-    try:
-        h.step(1e-3)
-        out["early_step"] = "ok"
-    except Exception as e:
-        out["early_step"] = str(e)
+    out["early_step"] = status(lambda: h.step(1e-3))
     h.fmu.setupExperiment(startTime=0.0)
     h.fmu.enterInitializationMode()
     h.set("subject", 7)
-    h.fmu.exitInitializationMode()
-    try:
-        h.step(1e-3)
-        out["bad_subject_step"] = "ok"
-    except Exception as e:
-        out["bad_subject_step"] = str(e)
+    out["exit"] = status(h.fmu.exitInitializationMode)
     h.close()
     g = Host(FMU_PATH, "gap")
     g.step(1e-3)
-    try:
-        g.fmu.doStep(currentCommunicationPoint=0.5, communicationStepSize=1e-3)
-        out["gap"] = "ok"
-    except Exception as e:
-        out["gap"] = str(e)
-    g.set("subject", 2)  # parameter after initialisation: ignored with an error message
+    out["gap"] = status(lambda: g.fmu.doStep(currentCommunicationPoint=0.5, communicationStepSize=1e-3))
+    g.set("subject", 2)  # a parameter after initialisation: ignored, with an error logged
     out["subject_after_init"] = g.get("subject")
+    for _ in range(5):  # outputs cannot be set: refused five times, the host lives on
+        g.set("T12L1.Fz", 1.0)
     g.step(1e-3)
     out["still_stepping"] = g.get("T12L1.Fz")
     g.close()
     out["log"] = [m for _, _, m in h.log] + [m for _, _, m in g.log]
     print(json.dumps(out))
     """, lumbar_fmu_path, HEADER)
-    assert r["early_step"] != "ok"
-    assert r["bad_subject_step"] != "ok"
-    assert r["gap"] != "ok"
+    assert r["early_step"] == DISCARD
+    assert r["exit"] == FATAL
+    assert r["gap"] == DISCARD
     assert r["subject_after_init"] == 1
     log = "\n".join(r["log"])
-    assert "subject = 7" in log and "1 (M50), 2 (F50), 3 (F85)" in log
+    assert "parameter subject = 7 is not accepted: 1 (M50), 2 (F50), 3 (F85)" in log
     assert "exit_initialization_mode first" in log
     assert "steps must follow each other" in log
     assert "fixed after initialisation" in log
-    assert math_isfinite(r["still_stepping"])
+    assert "set T12L1.Fz: an output cannot be set" in log
+    assert math.isfinite(r["still_stepping"])
+
+
+def test_a_rejected_state_blob_is_fatal_once_and_harmless(lumbar_fmu_path):
+    # once: pythonfmu 0.7 crashes its host on a second fatal status of an instance
+    r = in_subprocess("""
+    h = Host(FMU_PATH, "blob")
+    h.step(1e-3)
+    statuses = []
+    for blob in (b"garbage", b'{"format": "lumbar-fmu-state/1", "model": "SeatRigid", "arrays": {}}'):
+        try:
+            h.fmu.setFMUstate(h.fmu.deSerializeFMUstate(blob))
+            statuses.append(0)
+        except Exception as e:
+            statuses.append(e.status)
+    h.fmu.terminate()
+    h.fmu.freeInstance()
+    g = Host(FMU_PATH, "after")
+    g.step(1e-3)
+    ok = g.get("T12L1.Fz")
+    g.close()
+    print(json.dumps({"statuses": statuses, "ok": ok, "log": [m for _, _, m in h.log]}))
+    """, lumbar_fmu_path, HEADER)
+    assert r["statuses"] == [FATAL, OK]
+    log = "\n".join(r["log"])
+    assert "not a serialised state of this FMU (unreadable bytes)" in log
+    assert "a state of 'SeatRigid', not of LumbarSpine" in log
+    assert math.isfinite(r["ok"])
 
 
 def test_libcosim_matches_fmpy(lumbar_fmu_path):
@@ -357,3 +385,60 @@ def test_ecospy_proxyfmu_out_of_process(lumbar_fmu_path):
         assert r["peak"] == pytest.approx(h.get("T12L1.Fz_peak"), rel=1e-9)
     finally:
         h.close()
+
+
+#: FMU parameters and the same occupant through the API (name: (start values, run() arguments))
+PARAMETER_CASES = {
+    "F50": ({"subject": 2}, dict(subject="F50")),
+    "F85-tensed": ({"subject": 3, "activation": 2}, dict(subject="F85", activation="tensed")),
+    "custom": ({"activation": 3, "act.LUMULT": 0.2, "act.RECTABD": 0.1, "act.PSOAS": 0.05},
+               dict(activation={"LUMULT": 0.2, "RECTABD": 0.1, "PSOAS": 0.05})),
+    "no-active-muscle": ({"activation": 0}, dict(activation="none")),
+    "bare": ({"activation": 0, "muscles": False, "iap": False}, dict(activation="none", muscles=False, iap=False)),
+    "gravity": ({"gravity": 5.0}, dict(gravity=5.0)),
+}
+
+
+@pytest.mark.parametrize("case", list(PARAMETER_CASES))
+def test_parameters_match_the_api(lumbar_fmu_path, case):
+    start, kw = PARAMETER_CASES[case]
+    api = run(PULSE, duration=0.25, **kw)
+    res = simulate_pulse(lumbar_fmu_path, PULSE, stop_time=0.25, output_interval=1e-4, start_values=start)
+    for name in CONTRACT_JOINTS:
+        # at rest: the same static equilibrium to rounding
+        assert res[f"{name}.Fz"][0] == pytest.approx(api.static[OUT_FZ + JOINT_NAMES.index(name)], rel=1e-9)
+        # in the pulse: the FMU holds its input over each 0.1 ms step, the API interpolates it
+        assert np.max(res[f"{name}.Fz"]) == pytest.approx(api.peak[name]["Fz"], rel=0.005), name
+    assert res["risk.T12L1"][-1] == pytest.approx(api.risk_t12l1, rel=0.02)
+    assert res["iap.p"][0] == pytest.approx(api.to_json()["iap"]["static_Pa"], rel=1e-9, abs=1e-9)
+
+
+def test_accelerometer_input_and_fore_aft_input_match_the_api(lumbar_fmu_path, tmp_path):
+    # an accelerometer's reading (+1 g at rest) of the spine-projected FAA pulse, with its rearward ax
+    from fmpy import simulate_fmu
+
+    from lumbar_fmu.experiments.pulses import parse_pulse
+    from lumbar_fmu.parameters.constants import GRAVITY
+
+    p = parse_pulse("faa-25.562-b1-spine")
+    h, stop = 1e-4, 0.25
+    t = np.arange(0.0, stop + h / 2, h)
+    csv = tmp_path / "accelerometer.csv"
+    csv.write_text("time,az,ax\n" + "\n".join(f"{float(a)!r},{float(b)!r},{float(c)!r}" for a, b, c in
+                                              zip(t, p.az(t) + GRAVITY, p.ax(t))) + "\n")
+    api = run(str(csv), accelerometer_input=True, duration=stop)
+    sig = np.zeros(len(t), dtype=[("time", float), ("seat.az", float), ("seat.ax", float)])
+    sig["time"], sig["seat.az"], sig["seat.ax"] = t, p.az(t) + GRAVITY, p.ax(t)
+    res = simulate_fmu(str(lumbar_fmu_path), stop_time=stop, output_interval=h, input=sig,
+                       start_values={"accelerometer_input": True},
+                       output=[f"{j}.{k}" for j in CONTRACT_JOINTS for k in ("Fz", "Fx")])
+    for name in CONTRACT_JOINTS:
+        assert np.max(res[f"{name}.Fz"]) == pytest.approx(api.peak[name]["Fz"], rel=0.005), name
+        fx = res[f"{name}.Fx"][np.argmax(np.abs(res[f"{name}.Fx"]))]
+        assert fx == pytest.approx(api.peak[name]["Fx"], rel=0.01), name
+    # and the fore-aft input does shear the spine: without it L5/S1's shear peak differs
+    vertical = tmp_path / "vertical.csv"
+    rows = (f"{float(a)!r},{float(b)!r}" for a, b in zip(t, p.az(t) + GRAVITY))
+    vertical.write_text("time,az\n" + "\n".join(rows) + "\n")
+    flat = run(str(vertical), accelerometer_input=True, duration=stop)
+    assert abs(flat.peak["L5S1"]["Fx"] - api.peak["L5S1"]["Fx"]) > 20.0

@@ -91,12 +91,11 @@ def test_seat_fmu_bad_parameter_and_nan_input(fmu_dir):
     r = in_subprocess("""
     out = {}
     h = Host(FMU_PATH, "bad", init=False)
-    h.initialize({"limit_load_g": 50.0})
     try:
-        h.step(1e-3)
-        out["step"] = "ok"
+        h.initialize({"limit_load_g": 50.0})
+        out["init"] = 0
     except Exception as e:
-        out["step"] = str(e)
+        out["init"] = e.status  # pythonfmu: fmi2Fatal, the one error status it can give
     h.close()
     g = Host(FMU_PATH, "nan")
     g.step(1e-3)
@@ -112,7 +111,7 @@ def test_seat_fmu_bad_parameter_and_nan_input(fmu_dir):
     out["log"] = [m for _, _, m in h.log + g.log]
     print(json.dumps(out))
     """, fmu_dir / "SeatStroking.fmu", HEADER)
-    assert r["step"] != "ok" and r["nan"] != "ok"
+    assert r["init"] == 4 and r["nan"] != "ok"
     log = "\n".join(r["log"])
     assert "limit_load_g = 50.0 outside the accepted range 2-40" in log
     assert "floor.az = nan: NaN or infinite" in log
@@ -211,3 +210,76 @@ def test_many_instantiations_in_one_process(fmu_dir):
     print(json.dumps({"peaks": peaks}))
     """.replace("DIR", repr(str(fmu_dir))), fmu_dir, HEADER)
     assert len(r["peaks"]) == 6 and r["peaks"][0] == pytest.approx(r["peaks"][2], rel=1e-12)
+
+
+#: seat parameters away from their defaults, on the FAA 27.562 floor pulse
+SEAT_PARAMS = {
+    "stroking": {"limit_load_g": 12.0, "pan_mass": 15.0},
+    "suspension": {"natural_frequency": 4.5, "damping_ratio": 0.5},
+    "cushion": {"modulus": 40e3, "thickness": 0.1},
+}
+
+
+@pytest.mark.parametrize("kind", list(SEAT_PARAMS))
+def test_seat_parameters_match_the_monolithic_solve(fmu_dir, kind):
+    params = SEAT_PARAMS[kind]
+    ref = run("faa-27.562-b1", seat=kind, seat_params=params).to_json()
+    default = run("faa-27.562-b1", seat=kind).to_json()
+    r = cosim("faa-27.562-b1", kind, step=COSIM_STEP, fmu_dir=fmu_dir, seat_params=params).to_json()
+    assert r["peak"]["T12L1"]["Fz"] == pytest.approx(ref["peak"]["T12L1"]["Fz"], rel=0.02)
+    assert r["seat"]["max_compression_m"] == pytest.approx(ref["seat"]["max_compression_m"], rel=0.02)
+    # the parameters matter: the defaults give another answer
+    assert abs(ref["peak"]["T12L1"]["Fz"] / default["peak"]["T12L1"]["Fz"] - 1) > 0.03
+
+
+def test_extrapolation_of_the_occupant_force(fmu_dir):
+    # off, the seat holds the occupant's force over each step; on (the default), it ramps it: the
+    # coupling lag shrinks, both meet the monolithic solve at a short enough step
+    ref = run("faa-27.562-b1", seat="stroking").to_json()["peak"]["T12L1"]["Fz"]
+    on = cosim("faa-27.562-b1", "stroking", step=5e-5, fmu_dir=fmu_dir).to_json()["peak"]["T12L1"]["Fz"]
+    off = cosim("faa-27.562-b1", "stroking", step=5e-5, fmu_dir=fmu_dir,
+                extrapolate=False).to_json()["peak"]["T12L1"]["Fz"]
+    assert on == pytest.approx(ref, rel=0.02) and off == pytest.approx(ref, rel=0.02)
+    assert abs(off - on) > 1e-4 * ref
+
+
+def test_seat_fmu_state_save_restore_and_serialise(fmu_dir):
+    r = in_subprocess("""
+    import numpy as np
+    h = Host(FMU_PATH, "state")
+    def drive(n):
+        out = []
+        for _ in range(n):
+            h.set("floor.az", 300.0 * np.sin(40.0 * h.t))
+            h.set("occupant.Fz", 474.4 + 9000.0 * np.sin(40.0 * h.t) ** 2)
+            h.step(1e-4)
+            out.append([h.get("seat.z"), h.get("seat.vz"), h.get("seat.az"), h.get("stroke_used")])
+        return out
+    drive(300)
+    s = h.fmu.getFMUstate()
+    blob = h.fmu.serializeFMUstate(s)
+    t_saved = h.t
+    a = drive(300)
+    h.fmu.setFMUstate(s)
+    h.t = t_saved
+    b = drive(300)
+    s2 = h.fmu.deSerializeFMUstate(blob)
+    h.fmu.setFMUstate(s2)
+    h.t = t_saved
+    c = drive(300)
+    errors = []
+    try:
+        s3 = h.fmu.deSerializeFMUstate(b"not a state of this FMU")
+        h.fmu.setFMUstate(s3)
+    except Exception as e:
+        errors.append(str(e))
+    d = drive(1)
+    h.close()
+    print(json.dumps({"a": a, "b": b, "c": c, "after_garbage": d, "errors": errors,
+                      "log": [m for _, _, m in h.log]}))
+    """, fmu_dir / "SeatStroking.fmu", HEADER)
+    assert r["a"] == r["b"] == r["c"]
+    assert max(row[3] for row in r["a"]) > 0, "the absorber stroked in the saved interval"
+    log = "\n".join(r["log"])
+    assert "not a serialised state of this FMU" in log or r["errors"]
+    assert all(math.isfinite(x) for x in r["after_garbage"][0])

@@ -17,12 +17,35 @@ def failure():
     return sacral_displacement("failure")
 
 
-def test_subfailure_peak_and_timing(subfailure):
-    # 924 N within 10 %, at 10-14 ms (seed chapter 5)
-    assert subfailure.status == 0
+def test_calibration_reaches_what_it_reached(subfailure, failure):
+    # the calibrated constants (constants.py, calibration.py) give these values: pinned to 0.5 %
+    assert subfailure.status == 0 and failure.status == 0
     assert subfailure.peak_displacement == pytest.approx(3e-3)
-    assert subfailure.t12l1_peak == pytest.approx(C.TARGET_SUBFAILURE_PEAK, rel=0.10)
-    assert 0.010 <= subfailure.t_fz[J_T12L1] <= 0.014
+    assert subfailure.t12l1_peak == pytest.approx(924.0, rel=0.005)
+    assert subfailure.t_fz[J_T12L1] == pytest.approx(0.01112, abs=1e-9)  # on the 20 us step grid
+    assert failure.peak_displacement == pytest.approx(12.818e-3, rel=1e-9)
+    assert failure.t12l1_peak == pytest.approx(4808.9, rel=0.005)
+    assert failure.energy_at_peak == pytest.approx(34.50, rel=0.005)
+    assert failure.risk == pytest.approx(0.410, rel=0.005)
+
+
+def test_the_constants_solve_the_calibration():
+    # the three calibrated values are the solution of calibration.residuals: their residuals are
+    # far below the targets' rounding (924 N, 4809 N, 34.5 J)
+    from lumbar_fmu.experiments.calibration import residuals
+
+    r = residuals(np.array([C.K_COMPRESSION_QS_T12L1 / 1e6, C.K_BEND_UPPER_NM_PER_DEG,
+                            C.POTTED_FAILURE_D * 1e3]))
+    assert np.max(np.abs(r)) < 2e-4, r
+
+
+def test_validation_against_the_study():
+    # the brief's bands (validation, not the regression net): every calibration case passes
+    from lumbar_fmu.experiments.validation import validate
+
+    rows = validate()
+    assert [r["name"] for r in rows if not r["pass"]] == []
+    assert {r["source"].split(" (")[0] for r in rows} == {"brief section 9"}
 
 
 def test_subfailure_every_level_reported_and_loaded(subfailure):
@@ -33,14 +56,6 @@ def test_subfailure_every_level_reported_and_loaded(subfailure):
         assert 0.8 * C.TARGET_SUBFAILURE_PEAK < peaks[j] < 1.3 * C.TARGET_SUBFAILURE_PEAK, (j, peaks[j])
     js = subfailure.to_json()
     assert set(js["peak"]) == {"T12L1", "L1L2", "L2L3", "L3L4", "L4L5", "L5S1"}
-
-
-def test_failure_targets(failure):
-    # 4809 N within 10 %, strain energy 34.5 J within 15 %, risk 0.41 within 0.05
-    assert failure.status == 0
-    assert failure.t12l1_peak == pytest.approx(C.TARGET_FAILURE_PEAK, rel=0.10)
-    assert failure.energy_at_peak == pytest.approx(C.TARGET_FAILURE_ENERGY, rel=0.15)
-    assert failure.risk == pytest.approx(C.TARGET_FAILURE_RISK, abs=0.05)
 
 
 def test_energy_is_work_of_force_over_displacement(failure):

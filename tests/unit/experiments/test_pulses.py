@@ -123,3 +123,38 @@ def test_nan_in_input_array_rejected():
         accelerations(np.array([0.0, np.nan]), np.zeros(2))
     with pytest.raises(InputError, match="500 g"):
         accelerations(np.array([0.0, 6000.0]), np.zeros(2))
+
+
+def test_negative_triangle_is_a_downward_pulse():
+    p = parse_pulse("triangle:-5g:20ms:50ms")
+    assert p.az(np.array([0.02]))[0] == pytest.approx(-5 * G)
+    assert p.delta_v == pytest.approx(-0.5 * 5 * G * 0.05, rel=1e-6)
+    # the seat drops away: the occupant's seat force falls below its static value, never above
+    r = run(p, duration=0.06)
+    from lumbar_fmu.kernels.layout import OUT_SEAT_FZ
+
+    fz = r.rec[:, OUT_SEAT_FZ]
+    assert fz.min() < 0.5 * r.static[OUT_SEAT_FZ] and fz.max() <= r.static[OUT_SEAT_FZ] * (1 + 1e-9)
+
+
+def test_csv_pulse_with_ax_drives_the_fore_aft_input(tmp_path):
+    f = tmp_path / "ax.csv"
+    f.write_text("time,az,ax\n0,0,0\n0.02,49.0,-24.5\n0.04,0,0\n")
+    p = parse_pulse(str(f))
+    assert p.ax(np.array([0.01, 0.02]))[1] == pytest.approx(-24.5)
+    with_ax = run(p, duration=0.1)
+    g = tmp_path / "az.csv"
+    g.write_text("time,az\n0,0\n0.02,49.0\n0.04,0\n")
+    without = run(str(g), duration=0.1)
+    # the rearward push shears the joints: their peak shear changes, the input's az is the same
+    assert np.array_equal(with_ax.az, without.az)
+    assert np.min(with_ax.ax) == pytest.approx(-24.5, rel=1e-3) and np.all(without.ax == 0)
+    assert abs(with_ax.peak["L5S1"]["Fx"] - without.peak["L5S1"]["Fx"]) > 10.0
+
+
+def test_faa_spine_pulse_has_rearward_ax():
+    p = parse_pulse("faa-25.562-b1-spine")
+    t = np.linspace(0.0, p.duration, 1001)
+    assert np.all(p.ax(t) <= 0) and np.min(p.ax(t)) == pytest.approx(-0.5 * 14 * G, rel=1e-3)
+    r = run(p, duration=0.2)
+    assert np.min(r.ax) < -60.0

@@ -67,22 +67,35 @@ def test_force_length_and_velocity_limits():
     assert hill_force(1.0, -1.5, 1.0, mus) == 0.0            # a muscle never pushes
 
 
+#: first-order activation dynamics, seed Table 5 (brief section 4): 15 ms up, 40 ms down
+TAU_ACT_BRIEF, TAU_DEACT_BRIEF = 0.015, 0.040
+
+
 def test_activation_time_constants():
-    # step of the target 0 -> 1: a(t) = 1 - exp(-t/15 ms); then 1 -> 0: a(t) = exp(-t/40 ms)
+    # step of the target 0 -> 1: a(t) = 1 - exp(-t/15 ms); then 1 -> 0: a(t) = a1 exp(-t/40 ms),
+    # sampled at 5 ms intervals of the simulated response and fitted for its time constant
     step = np.zeros(NG)
     step[0] = 1.0
     sim = Simulation(Occupant("M50", "none").model("potted"))
     model = sim.model.with_targets(step)
     sim.model = model
-    n = int(round(C.TAU_ACTIVATION / sim.dt))
-    sim.advance(np.zeros((1, 2)), n_steps=n)
-    assert sim.state.y[IACT] == pytest.approx(1 - math.exp(-1.0), rel=1e-9)
-    sim.advance(np.zeros((1, 2)), n_steps=20 * n)
+    every = int(round(0.005 / sim.dt))
+    rise = []
+    for _ in range(6):
+        sim.advance(np.zeros((1, 2)), n_steps=every)
+        rise.append(sim.state.y[IACT])
+    t = 0.005 * np.arange(1, 7)
+    tau_up = -t / np.log(1.0 - np.array(rise))
+    assert np.allclose(tau_up, TAU_ACT_BRIEF, rtol=1e-9), tau_up
+    sim.advance(np.zeros((1, 2)), n_steps=40 * every)
     a1 = sim.state.y[IACT]
     sim.model = model.with_targets(np.zeros(NG))
-    m = int(round(C.TAU_DEACTIVATION / sim.dt))
-    sim.advance(np.zeros((1, 2)), n_steps=m)
-    assert sim.state.y[IACT] == pytest.approx(a1 * math.exp(-1.0), rel=1e-9)
+    fall = []
+    for _ in range(6):
+        sim.advance(np.zeros((1, 2)), n_steps=every)
+        fall.append(sim.state.y[IACT])
+    tau_down = -t / np.log(np.array(fall) / a1)
+    assert np.allclose(tau_down, TAU_DEACT_BRIEF, rtol=1e-9), tau_down
 
 
 def test_moment_arms_about_l3l4():

@@ -4,7 +4,7 @@ import pytest
 
 from lumbar_fmu.errors import EquilibriumError
 from lumbar_fmu.experiments.seated import run
-from lumbar_fmu.kernels.layout import JOINT_NAMES, NJ, OUT_FZ, OUT_SEAT_FZ
+from lumbar_fmu.kernels.layout import JOINT_NAMES, NJ, OUT_FX, OUT_FZ, OUT_SEAT_FZ
 from lumbar_fmu.model.assembly import build_model
 from lumbar_fmu.parameters import constants as C
 from lumbar_fmu.solve.equilibrium import static_equilibrium
@@ -39,11 +39,28 @@ def test_zero_input_stays_flat(subject):
     assert r.peak["T12L1"]["Fz"] == pytest.approx(static[JOINT_NAMES.index("T12L1")], rel=0.01)
 
 
-def test_static_values_in_json_match_t0():
-    r = run("halfsine:5g:50ms")
-    js = r.to_json()
-    for name, v in js["static"].items():
-        assert v["Fz"] == pytest.approx(r.joint(name, "Fz")[0])
+@pytest.mark.parametrize("subject", ["M50", "F50"])
+def test_t11t12_carries_the_weight_above_it(subject):
+    # the bare seated spine at rest: T11 (with the upper torso) hangs on T11/T12 alone (no tie, no
+    # strand reaches it; the postural spring carries moment only), so the joint's force, resolved
+    # from its joint-frame loads Fz, Fx, is the weight of that body, straight up
+    import math
+
+    from lumbar_fmu.kernels.layout import JG_ALPHA, T11, T12
+
+    q, model = static_equilibrium(build_model(subject, "seated"))
+    out = Simulation(model).static_out
+    j = JOINT_NAMES.index("T11T12")
+    fz, fx = out[OUT_FZ + j], out[OUT_FX + j]
+    beta = q[3 * T12 + 2] + model.jg[j, JG_ALPHA]
+    fwx = fz * math.sin(beta) - fx * math.cos(beta)
+    fwz = fz * math.cos(beta) + fx * math.sin(beta)
+    weight = model.mass[3 * T11] * C.GRAVITY
+    assert fwz == pytest.approx(weight, rel=1e-9)
+    assert abs(fwx) <= 1e-9 * weight
+    # and the JSON's static block reports that state: the run's first recorded row
+    r = run("halfsine:0g:10ms", subject=subject, activation="none", muscles=False, iap=False, duration=0.01)
+    assert r.to_json()["static"]["T11T12"]["Fz"] == pytest.approx(fz, rel=1e-12)
 
 
 def test_unstable_posture_is_reported():

@@ -1,0 +1,49 @@
+"""The batch runner against the single-run API, and bad cases reported in their rows."""
+import numpy as np
+import pytest
+
+from lumbar_fmu.errors import CaseError
+from lumbar_fmu.experiments.seated import run
+from lumbar_fmu.studies.batch import run_case, run_cases
+
+
+# -- the batch runner ------------------------------------------------------------------------------
+def test_batch_case_equals_the_single_run_api():
+    case = {"pulse": "halfsine:{g}g:100ms", "g": 12, "subject": "F50", "seat": "stroking",
+            "seat.limit_load_g": 12.0, "duration": 0.2}
+    b = run_case(case)
+    r = run("halfsine:12g:100ms", subject="F50", seat="stroking", seat_params={"limit_load_g": 12.0},
+            duration=0.2)
+    # the same equations and step: equal up to floating-point rounding (the batch's shared input
+    # array is read-only, for which Numba compiles its own specialisation)
+    pairs = {"DRIz": (b["DRIz"], r.driz), "risk": (b["risk_T12L1"], r.risk_t12l1),
+             "stroke": (b["seat_stroke_m"], r.to_json()["seat"]["stroke_used_m"]),
+             "T12L1.Fz_min": (b["T12L1.Fz_min"], float(np.min(r.joint("T12L1", "Fz"))))}
+    for j in ("T12L1", "L5S1"):
+        pairs.update({f"{j}.{k}": (b[f"{j}.{k}_peak"], r.peak[j][k]) for k in ("Fz", "Fx", "My")})
+        pairs[f"{j}.t_Fz"] = (b[f"{j}.t_Fz"], r.peak[j]["t_Fz"])
+    bad = {k: (x, y, (x - y) / y) for k, (x, y) in pairs.items() if abs(x - y) > 1e-10 * abs(y)}
+    assert not bad, bad
+    # a cached simulation reused for the same model gives the same answer bit for bit
+    assert run_case(case) == b
+
+
+def test_a_diverging_case_is_a_case_error_in_its_row():
+    # 0.2 ms is past the seated model's stable step (about 0.12 ms): the state blows up, and the
+    # batch says so in that case's row while the others run
+    with pytest.raises(CaseError, match="stopped being finite"):
+        run_case({"pulse": "halfsine:10g:50ms", "duration": 0.05, "dt": 2e-4})
+    df = run_cases([{"pulse": "halfsine:10g:50ms", "duration": 0.05, "dt": 2e-4},
+                    {"pulse": "halfsine:10g:50ms", "duration": 0.05}])
+    assert list(df["status"]) == [-1, 0]
+    assert df["error"][0].startswith("CaseError: the state stopped being finite")
+    assert df["T12L1.Fz_peak"][1] > 0
+
+
+def test_bad_case_is_reported_not_lost():
+    df = run_cases([{"pulse": "halfsine:10g:100ms", "duration": 0.05},
+                    {"pulse": "nonsense"}, {"experiment": "flying"}])
+    assert list(df["status"]) == [0, -1, -1]
+    assert "unknown pulse" in df["error"][1] and "unknown experiment" in df["error"][2]
+
+
