@@ -14,7 +14,6 @@ import numpy as np
 from lumbar_fmu.experiments.potted import sacral_acceleration
 from lumbar_fmu.experiments.pulses import parse_pulse
 from lumbar_fmu.model.occupant import Occupant
-from lumbar_fmu.parameters import constants as C
 from lumbar_fmu.solve.reference import integrate
 from lumbar_fmu.solve.simulation import Simulation
 
@@ -69,8 +68,8 @@ def main() -> None:
     for b, dt, n, wall, ref in rows:
         print(f"{b:>12} {dt * 1e6:8.0f} {n:7d} {wall / n * 1e6:8.3f} {wall * 1e3:10.3f} "
               f"{DURATION / wall:12.0f} {ref:10.2f} {ref / wall:9.0f}")
-    print(f"targets: seated bare >= 200x real time (200 ms in < 1 ms) and >= 100x faster than scipy; "
-          f"seated full (muscles + IAP) >= 50x (< 4 ms). Default steps: {C.DEFAULT_DT}")
+    print("targets: seated bare >= 200x real time (200 ms in < 1 ms) and >= 100x faster than scipy; "
+          "seated full (muscles + IAP) >= 50x (< 4 ms). Steps: each model's default")
 
 
 if __name__ == "__main__":

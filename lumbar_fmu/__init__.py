@@ -16,8 +16,8 @@ With the ``cosim`` extra: ``cosim`` (libcosim); with the ``studies`` extra: ``ru
 """
 from .errors import (
     ActivationError, BuildError, CaseError, CosimError, EquilibriumError, InputError,
-    LumbarFmuError, MissingExtraError, ModelError, PulseError, SeatParameterError, SpecError,
-    StudyError,
+    LumbarFmuError, MissingExtraError, ModelError, ModelRangeError, PulseError, SeatParameterError,
+    SpecError, StudyError,
 )
 from .experiments.compare import SeatComparison, compare_seats
 from .experiments.potted import ExperimentResult, sacral_displacement
@@ -46,6 +46,7 @@ __all__ = [
     "LumbarFmuError",
     "MissingExtraError",
     "ModelError",
+    "ModelRangeError",
     "Pulse",
     "PulseError",
     "RunResult",

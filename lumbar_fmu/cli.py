@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 import argparse
-import json
 import sys
 
+from .analysis.summary import json_text
 from .errors import InputError, LumbarFmuError
 from .parameters.activation_states import STATES, STUDY_STATES
 from .parameters.anatomy import GROUPS
@@ -52,7 +52,7 @@ def seat_params(a: argparse.Namespace) -> dict:
 
 
 def _emit(a: argparse.Namespace, j: dict, text: Callable[[], str]) -> int:
-    print(json.dumps(j, indent=2, default=float) if a.json else text())
+    print(json_text(j) if a.json else text())
     return 0
 
 
@@ -158,7 +158,19 @@ def cmd_sensitivity(a: argparse.Namespace) -> int:
                     workers=a.workers, subject=a.subject, activation=a.activation, pulse=a.pulse,
                     plots=not a.no_plots, progress=not a.json, chunk=a.chunk)
     j = r.to_json()
-    return _emit(a, j, lambda: report.sensitivity(j))
+    _emit(a, j, lambda: report.sensitivity(j))
+    return _failures(a, j["run"])
+
+
+def _failures(a: argparse.Namespace, info: dict) -> int:
+    """Exit status of a study: 0, or 1 with a summary on stderr when some of its cases failed."""
+    if not info.get("failed"):
+        return 0
+    print(f"lumbar-fmu {a.command}: {info['failed']} of {info['cases']} cases failed (their rows carry the "
+          "error; the results are written):", file=sys.stderr)
+    for line in info["errors"].values():
+        print(f"  {line}", file=sys.stderr)
+    return 1
 
 
 def cmd_sweep(a: argparse.Namespace) -> int:
@@ -170,7 +182,8 @@ def cmd_sweep(a: argparse.Namespace) -> int:
     _, info = sweep(a.spec, a.out, scheduler=_scheduler(a), workers=a.workers, plots=not a.no_plots,
                     progress=not a.json, chunk=a.chunk)
     j = {"cases": info["cases"], "run": info, "out": a.out, "results": str(Path(a.out) / "results.parquet")}
-    return _emit(a, j, lambda: report.sweep(info, a.out))
+    _emit(a, j, lambda: report.sweep(info, a.out))
+    return _failures(a, info)
 
 
 def cmd_weibayes(a: argparse.Namespace) -> int:
@@ -328,8 +341,13 @@ def parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; returns the exit status (0 done, 2 an error, 130 interrupted)."""
+    """Run the command line; returns the exit status (0 done, 1 a study with failed cases, 2 an
+    error, 130 interrupted)."""
     args = parser().parse_args(argv)
+    if getattr(args, "chunk", None) is not None and args.chunk < 1:
+        print(f"lumbar-fmu {args.command}: error: --chunk {args.chunk}: a chunk is 1 or more cases",
+              file=sys.stderr)
+        return 2
     try:
         return args.func(args)
     except KeyboardInterrupt:

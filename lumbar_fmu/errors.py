@@ -43,6 +43,11 @@ class EquilibriumError(ModelError):
     """The static solve did not converge, or the equilibrium is unstable."""
 
 
+class ModelRangeError(ModelError):
+    """A run whose state left the model's valid range: the message names the time, the quantity
+    and the bound."""
+
+
 class StudyError(LumbarFmuError, RuntimeError):
     """A study that cannot run: an output folder of another study, an unreachable scheduler."""
 

@@ -34,7 +34,7 @@ SEAT_CSV = REPO / "seats" / "data" / "seat_parameters.csv"
 FACTOR = 1.02
 #: numerics, interface limits and names: not model constants; ABDOMEN_Z changes no output by
 #: construction (tests/unit/model/test_assembly.py::test_the_abdomens_height_changes_no_output)
-SKIP = {"DEG", "DEFAULT_DT", "NICE_STEPS", "STEP_SAFETY", "DT_RANGE", "MAX_DURATION", "MAX_SEAT_ACCELERATION",
+SKIP = {"DEG", "NICE_STEPS", "STEP_SAFETY", "DT_RANGE", "MAX_DURATION", "MAX_SEAT_ACCELERATION",
         "MAX_JOINT_COMPRESSION", "MUSCLE_UPDATE_EVERY", "GRAVITY", "GRAVITY_MAX", "RUN_TAIL",
         "ABDOMEN_TIE_LEVELS", "MUSCLE_MASS_LEVELS", "ABDOMEN_Z"}
 #: what the runs test, in order (the first failure ends a run)

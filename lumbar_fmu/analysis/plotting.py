@@ -33,8 +33,10 @@ def _save(fig: object, path: "str | Path", dpi: int = 120) -> Path:
 
 def plot_loads_and_risk(time: np.ndarray, fz: np.ndarray, subject: str, peak: float, title: str,
                         path: "str | Path", extra_lines: list | None = None,
-                        input_trace: np.ndarray | None = None) -> Path:
-    """Axial force histories per joint (left) and the subject's T12/L1 Weibull curve (right)."""
+                        input_trace: "np.ndarray | list | None" = None,
+                        input_labels: tuple = ("seat-pan acceleration",)) -> Path:
+    """Axial force histories per joint (left) and the subject's T12/L1 Weibull curve (right); the
+    input(s) ``input_trace`` (one history or a list) on a second axis, named by ``input_labels``."""
     plt = _figure()
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.8), gridspec_kw={"width_ratios": [1.6, 1]})
     cmap = plt.get_cmap("viridis")
@@ -47,9 +49,13 @@ def plot_loads_and_risk(time: np.ndarray, fz: np.ndarray, subject: str, peak: fl
     ax1.legend(ncol=2, fontsize=8, loc="upper right")
     if input_trace is not None:
         axr = ax1.twinx()
-        axr.plot(np.asarray(time) * 1e3, np.asarray(input_trace) / C.GRAVITY, color="0.6", lw=1,
-                 ls="--", label="seat az")
-        axr.set_ylabel("seat-pan acceleration (g)", color="0.4")
+        for trace, label, style in zip(input_trace if isinstance(input_trace, list) else [input_trace],
+                                       input_labels, ("--", ":")):
+            axr.plot(np.asarray(time) * 1e3, np.asarray(trace) / C.GRAVITY, color="0.5", lw=1, ls=style,
+                     label=label)
+        axr.set_ylabel(" / ".join(input_labels) + " (g)", color="0.4")
+        if len(input_labels) > 1:
+            axr.legend(fontsize=8, loc="lower right")
     for y, lab in extra_lines or []:
         ax1.axhline(y, color="crimson", ls=":", lw=1)
         ax1.text(ax1.get_xlim()[0], y, f" {lab}", color="crimson", va="bottom", fontsize=8)
@@ -70,12 +76,17 @@ def plot_loads_and_risk(time: np.ndarray, fz: np.ndarray, subject: str, peak: fl
 def plot_run(result: object, path: "str | Path") -> Path:
     """Plot a seated ``RunResult``."""
     fz = result.rec[:, OUT_FZ:OUT_FZ + 7]
-    title = (f"{result.subject}, {result.pulse.name}: T12/L1 peak {result.t12l1_peak:.0f} N, "
+    where = "seat pan" if result.seat == "rigid" else f"floor under the {result.seat} seat"
+    title = (f"{result.subject}, {result.pulse.name} on the {where}: T12/L1 peak {result.t12l1_peak:.0f} N, "
              f"DRIz {result.driz:.1f}")
     lines = [(C.FAA_LUMBAR_LIMIT, "14 CFR 25.562 lumbar limit 6672 N")]
+    if result.seat == "rigid":
+        traces, labels = result.az, ("seat-pan acceleration",)
+    else:  # the pulse drives the floor; the seat's pan moves as its element lets it
+        traces, labels = [result.az, result.rec[:, OUT_PAN_AZ]], ("floor acceleration", "seat-pan acceleration")
     return plot_loads_and_risk(result.time, fz, result.subject, result.t12l1_peak, title, path,
                                lines if result.lumbar_load_peak > 0.5 * C.FAA_LUMBAR_LIMIT else None,
-                               input_trace=result.az)
+                               input_trace=traces, input_labels=labels)
 
 
 def plot_experiment(result: object, path: "str | Path") -> Path:

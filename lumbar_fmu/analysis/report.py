@@ -35,6 +35,8 @@ def seat_line(j: dict) -> list[str]:
         line += f", stroke used {s['stroke_used_m'] * 1e2:.1f} cm, {s['energy_absorbed_J']:.0f} J absorbed"
     if s.get("bottomed"):
         line += " (bottomed out / end stop)"
+    if "pan_az_note" in s:
+        line += "; the limit load caps the absorber's force, not the bucket's acceleration"
     return [line]
 
 
@@ -97,7 +99,11 @@ def sensitivity(j: dict) -> str:
     for key in ("T12L1.Fz_peak", "L5S1.Fz_peak", "iap_peak"):
         top = sorted(((abs(d[key]["r"]), name, d[key]) for name, d in j["correlations"].items()
                       if d[key]["r"] == d[key]["r"]), key=lambda x: x[0], reverse=True)[:5]
-        out.append(f"{key} (metamodel R2 {j['metamodel'][key]['r2']:.3f}): " + ", ".join(
+        m = j["metamodel"][key]
+        fit = (f"R2 {m['r2']:.3f}, adjusted {m['r2_adjusted']:.3f}, {m['dof']} dof" if m["dof"] > 0
+               else f"R2 {m['r2']:.3f} meaningless: {m['n']} cases for {m['predictors']} variables, it "
+                 f"needs more than {m['predictors'] + 1}")
+        out.append(f"{key} (metamodel {fit}): " + ", ".join(
             f"{name} r={d['r']:+.2f} [{d['ci'][0]:+.2f}, {d['ci'][1]:+.2f}]" for _, name, d in top))
     for f in j["findings"].values():
         out.append(f"study finding ({f['study']}): {'reproduced' if f['reproduced'] else 'not reproduced'}; "

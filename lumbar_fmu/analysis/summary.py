@@ -75,6 +75,11 @@ def seat_block(name: str, pan_az: np.ndarray, seat_z: np.ndarray | None = None,
     """The JSON ``seat`` block: the pan acceleration peak, and for a seat with an element its
     stroke, absorbed energy, largest compression, peak element force and bottoming."""
     out = {"name": name, "pan_az_peak_mps2": float(np.max(np.abs(pan_az)))}
+    if name == "stroking":
+        out["pan_az_note"] = ("the limit load caps the absorber's force, not the bucket's acceleration: "
+                              "while the occupant's force on the bucket is still below its share of the "
+                              "limit load (the buttock tissue is being compressed) the bucket accelerates "
+                              "faster than limit_load_g")
     if name != "rigid":
         out.update({"stroke_used_m": float(np.max(stroke)) if stroke is not None else 0.0,
                     "energy_absorbed_J": float(np.max(energy)) if energy is not None else 0.0,
@@ -84,3 +89,35 @@ def seat_block(name: str, pan_az: np.ndarray, seat_z: np.ndarray | None = None,
             out["bottomed"] = bool(bottomed)
     return out
 
+
+
+def strict(obj, path: str = "", non_finite: list | None = None):
+    """``obj`` with every NaN or infinite number replaced by None (strict JSON has no such
+    tokens); their paths are appended to ``non_finite``. NumPy scalars and arrays become plain."""
+    if isinstance(obj, dict):
+        return {k: strict(v, f"{path}.{k}" if path else str(k), non_finite) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple, np.ndarray)):
+        return [strict(v, f"{path}[{i}]", non_finite) for i, v in enumerate(obj)]
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        if np.isfinite(obj):
+            return float(obj)
+        if non_finite is not None:
+            non_finite.append(path)
+        return None
+    return obj
+
+
+def json_text(obj: dict, indent: int | None = 2) -> str:
+    """The strict JSON text of a result: NaN and infinities as null, listed under ``non_finite``
+    (what could not be computed, e.g. a correlation with a constant response)."""
+    import json
+
+    bad: list = []
+    clean = strict(obj, non_finite=bad)
+    if bad:
+        clean["non_finite"] = bad
+    return json.dumps(clean, indent=indent, allow_nan=False, default=str)

@@ -13,7 +13,7 @@ Everything else (geometry, masses, dampers, tension, shear and bending laws, COM
 its published value. The solve runs the same experiment code as ``lumbar-fmu experiment`` and uses
 ``scipy.optimize.least_squares`` on the relative errors.
 
-Calibrated values (M50, DEFAULT_DT), recorded in ``parameters/constants.py``:
+Calibrated values (M50, at its default 20 us step), recorded in ``parameters/constants.py``:
 K_COMPRESSION_QS_T12L1 = 3.420e6 N/m, K_BEND_UPPER_NM_PER_DEG = 32.30 N m/deg and
 POTTED_FAILURE_D = 12.818 mm, which reach 924.0 N, 4808.9 N and 34.50 J (the tests pin them).
 Run ``python -m lumbar_fmu.experiments.calibration`` to repeat it.

@@ -118,7 +118,7 @@ def _targets(case: str, d: float) -> dict:
 
 
 def sacral_displacement(case: str = "subfailure", peak_mm: float | None = None, subject: "str | int" = "M50",
-                        activation: str = "none", dt: float = C.DEFAULT_DT["potted"],
+                        activation: str = "none", dt: float | None = None,
                         duration: float = 0.040,
                         joints: JointParameters = JointParameters(),
                         failure_d: float = C.POTTED_FAILURE_D) -> ExperimentResult:
@@ -128,6 +128,7 @@ def sacral_displacement(case: str = "subfailure", peak_mm: float | None = None, 
     directly (mm, 0 < D <= 20). ``activation``: ``none`` is the seed's osteoligamentous spine (no
     torso, muscles or IAP); any other state (relaxed, tensed, ...) adds the musculature and the IAP
     (brief section 9: predictions, not calibrations), preloaded at static equilibrium first.
+    ``dt``: the internal step (default the model's).
     """
     if case not in CASES:
         raise InputError(f"unknown case {case!r}: accepted {', '.join(CASES)}")
@@ -144,6 +145,8 @@ def sacral_displacement(case: str = "subfailure", peak_mm: float | None = None, 
     t, ain = sacral_input(d, duration, sim.dt)
     rec = np.zeros((t.size - 1, NOUT))
     status = sim.advance(ain, rec=rec)
+    if status:
+        raise sim.range_error(status)
     rec = np.vstack([sim.static_out, rec])
     return ExperimentResult(
         case=case, subject=subj.name, activation=occ.label, peak_displacement=d, time=t,

@@ -81,8 +81,11 @@ class Pulse:
 
     @property
     def peak_az(self) -> float:
+        """The vertical acceleration of largest magnitude (m/s^2), with its sign: negative for a
+        pulse that pulls the seat down."""
         t = np.linspace(0.0, self.duration, 4001)
-        return float(np.max(np.abs(self.az(t))))
+        a = self.az(t)
+        return float(a[np.argmax(np.abs(a))])
 
     @property
     def delta_v(self) -> float:
@@ -193,6 +196,8 @@ def parse_pulse(spec: "str | Path | Pulse", units: str = "si") -> Pulse:
     if units not in ("si", "g"):
         raise PulseError(f"unknown units {units!r}: accepted si (m/s2) or g")
     s = str(spec).strip()
+    if not s:
+        raise PulseError(f"no pulse given: accepted {_FORMS}")
     if s in LIBRARY:
         return LIBRARY[s]
     low = s.lower()
@@ -220,33 +225,36 @@ def read_csv_pulse(path: "str | Path", units: str = "si") -> Pulse:
     if not path.is_file():
         raise PulseError(f"pulse file {path} does not exist")
     text = path.read_text(encoding="utf-8", errors="replace")
-    lines = [ln for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    # (file line number, text) of the lines that carry data: blank and # lines are skipped
+    lines = [(n, ln) for n, ln in enumerate(text.splitlines(), start=1)
+             if ln.strip() and not ln.lstrip().startswith("#")]
     if not lines:
         raise PulseError(f"pulse file {path} is empty: it needs a header time,az and at least two rows")
-    reader = csv.reader(lines)
-    header = [h.strip().lower() for h in next(reader)]
+    header_line, header_text = lines[0]
+    header = [h.strip().lower() for h in next(csv.reader([header_text]))]
     if header[:2] != ["time", "az"] or not set(header) <= {"time", "az", "ax"}:
-        raise PulseError(f"pulse file {path}: header is {','.join(header)!r}, expected time,az "
-                         "(optionally time,az,ax)")
-    rows = []
-    for i, row in enumerate(reader, start=2):
+        raise PulseError(f"pulse file {path}, line {header_line}: header is {','.join(header)!r}, expected "
+                         "time,az (optionally time,az,ax)")
+    rows, numbers = [], []
+    for n, ln in lines[1:]:
+        row = next(csv.reader([ln]))
         if len(row) != len(header):
-            raise PulseError(f"pulse file {path}, data row {i}: {len(row)} columns, expected {len(header)}")
+            raise PulseError(f"pulse file {path}, line {n}: {len(row)} columns, expected {len(header)}")
         try:
             rows.append([float(x) for x in row])
         except ValueError:
-            raise PulseError(f"pulse file {path}, data row {i}: {row!r} is not numeric") from None
+            raise PulseError(f"pulse file {path}, line {n}: {row!r} is not numeric") from None
+        numbers.append(n)
     if len(rows) < 2:
         raise PulseError(f"pulse file {path} has {len(rows)} data rows: at least two are needed")
     a = np.array(rows)
     if not np.all(np.isfinite(a)):
-        bad = int(np.argwhere(~np.isfinite(a))[0][0]) + 2
-        raise PulseError(f"pulse file {path}, data row {bad}: NaN or infinite value; all values "
-                         "must be finite")
+        bad = numbers[int(np.argwhere(~np.isfinite(a))[0][0])]
+        raise PulseError(f"pulse file {path}, line {bad}: NaN or infinite value; all values must be finite")
     time = a[:, 0]
     if np.any(np.diff(time) <= 0.0):
-        bad = int(np.argmax(np.diff(time) <= 0.0)) + 3
-        raise PulseError(f"pulse file {path}, data row {bad}: time is not strictly increasing")
+        bad = numbers[int(np.argmax(np.diff(time) <= 0.0)) + 1]
+        raise PulseError(f"pulse file {path}, line {bad}: time is not strictly increasing")
     if time[0] < 0.0:
         raise PulseError(f"pulse file {path}: time starts at {time[0]:g} s; it must start at 0 s or later")
     factor = GRAVITY if units == "g" else 1.0

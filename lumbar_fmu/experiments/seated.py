@@ -137,10 +137,14 @@ class RunResult:
             if c > C.MAX_JOINT_COMPRESSION:
                 w.append(f"{n} compressed {c * 1e3:.1f} mm, beyond the joint law's valid range "
                          f"({C.MAX_JOINT_COMPRESSION * 1e3:.0f} mm): results past that are extrapolated")
-        if self.status:
-            w.append(f"the integration stopped being finite at step {self.status}")
         if self.seat != "rigid" and self.track[TR_BOTTOM] > 0.5:
             w.append(f"the {self.seat} seat bottomed out or reached an end stop")
+        off = np.flatnonzero(self.rec[:, OUT_SEAT_FZ] <= 0.0)
+        if off.size:
+            what = "drops the seat away (negative az)" if self.pulse.peak_az < 0 else "throws the occupant up"
+            w.append(f"the pulse {what}: the occupant left the seat at t = {self.time[off[0]] * 1e3:.1f} ms "
+                     f"and was off it for {off.size * (self.time[1] - self.time[0]) * 1e3:.1f} ms of the run; "
+                     "the landing's loads are in the peaks")
         return w
 
     def plot(self, path: "str | Path") -> None:
@@ -163,7 +167,7 @@ def run(pulse: "str | Pulse" = "faa-25.562-b1", subject: "str | int" = "M50",
     ``activation``: none, relaxed, tensed, relaxed-study, tensed-study, or 11 values in 0-1 (see
     ``parameters.activation_states``); ``muscles`` and ``iap`` switch the musculature and the
     intra-abdominal pressure. ``duration`` (s) defaults to the pulse plus 150 ms. ``dt`` is the
-    internal step (default: the model's, ``constants.DEFAULT_DT``). With ``accelerometer_input``
+    internal step (default: the model's, ``solve.timestep.default_step``). With ``accelerometer_input``
     the pulse includes gravity (+1 g at rest) and is converted to kinematic acceleration.
     """
     p = parse_pulse(pulse, units)
@@ -181,6 +185,8 @@ def run(pulse: "str | Pulse" = "faa-25.562-b1", subject: "str | int" = "M50",
     stride = max(1, int(np.ceil(n / MAX_ROWS)))
     rec = np.zeros((n // stride, NOUT))
     status = sim.advance(ain, rec=rec, rec_stride=stride)
+    if status:
+        raise sim.range_error(status)
     rows = np.vstack([sim.static_out, rec])
     idx = np.concatenate([[0], np.arange(1, rec.shape[0] + 1) * stride])
     return RunResult(subj.name, occ.label, p, sim.dt, t[idx], ain[idx, 0], ain[idx, 1], rows,

@@ -32,7 +32,7 @@ from ..parameters.anatomy import JOINT_NAMES
 from ..parameters.constants import RUN_TAIL
 from ..parameters.subjects import get_subject
 from ..solve.simulation import Simulation
-from .structure import COSIM_STEP, seat_occupant
+from .structure import COSIM_STEP, MAX_COSIM_STEP, seat_occupant
 from .variables import MODEL_IDENTIFIERS, lumbar_spine_variables, output_names, seat_variables
 
 __all__ = ["COSIM_STEP", "CosimError", "CosimResult", "cosim", "static_seat_force"]
@@ -112,13 +112,16 @@ def static_seat_force(subject: "str | int", activation: object) -> float:
 def cosim(pulse: "str | Pulse" = "faa-25.562-b1", seat: str = "stroking", subject: "str | int" = "M50",
           activation: str = DEFAULT_ACTIVATION, *, step: float = COSIM_STEP,
           duration: float | None = None, fmu_dir: "str | Path | None" = None,
-          seat_params: dict | None = None, extrapolate: bool = True) -> CosimResult:
+          seat_params: dict | None = None, extrapolate: bool = True,
+          check_step: bool = True) -> CosimResult:
     """Run the seat FMU of ``seat`` and LumbarSpine.fmu in libcosim with ``pulse`` on the floor.
 
     ``fmu_dir``: a folder written by ``lumbar-fmu build`` (default: build into a temporary one).
     ``seat_params`` set the seat FMU's parameters (names and ranges of ``seats.parameters``);
     ``extrapolate``: the seat FMU's ``extrapolate_occupant_force`` (ramp the occupant force over
-    each step at the rate of its last two values, against the lag of explicit coupling)."""
+    each step at the rate of its last two values, against the lag of explicit coupling). A step
+    beyond the seat's measured limit of stability and accuracy (``structure.MAX_COSIM_STEP``) is
+    refused unless ``check_step`` is off."""
     require("libcosimpy", "cosim")
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
@@ -136,6 +139,11 @@ def cosim(pulse: "str | Pulse" = "faa-25.562-b1", seat: str = "stroking", subjec
     if not (math.isfinite(step) and STEP_RANGE[0] <= step <= STEP_RANGE[1]):
         raise CosimError(f"communication step {step!r} s outside the accepted range "
                          f"{STEP_RANGE[0]:g} to {STEP_RANGE[1]:g} s")
+    if check_step and step > MAX_COSIM_STEP[kind] * (1 + 1e-9):
+        raise CosimError(f"communication step {step:g} s is beyond the {MAX_COSIM_STEP[kind]:g} s at which the "
+                         f"{kind} seat's explicit coupling stays stable and within 1 % of the monolithic "
+                         f"solve (measured: tools/cosim_step_limits.py); use --step {MAX_COSIM_STEP[kind]:g} or less "
+                         f"(recommended {COSIM_STEP:g})")
     p = parse_pulse(pulse)
     subj = get_subject(subject)
     if duration is None:

@@ -2,14 +2,13 @@
 loads and risk, and save a plot."""
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 
 import numpy as np
 
 from ..analysis.plotting import plot_loads_and_risk
-from ..analysis.summary import history_peaks, injury_block, joint_block
+from ..analysis.summary import history_peaks, injury_block, joint_block, json_text
 from ..experiments.pulses import DEFAULT_PULSE, parse_pulse
 from ..parameters.anatomy import JOINT_NAMES
 from .build import build_lumbar_spine
@@ -46,5 +45,5 @@ def demo(out_dir: "str | Path" = "lumbar_fmu_demo", pulse: str = DEFAULT_PULSE) 
                                out / "demo.png", input_trace=p.az(res["time"]))
     summary["plot"] = str(plot)
     summary["json"] = str(out / "demo.json")
-    (out / "demo.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
+    (out / "demo.json").write_text(json_text(summary), encoding="utf-8")
     return summary

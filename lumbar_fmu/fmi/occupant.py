@@ -117,9 +117,8 @@ class OccupantFmuCore(FmuMachine):
         status = self.sim.advance_hold(step_size, kz, ax)
         if status:
             self.mode = "error"
-            raise FmuCallError(f"the state stopped being finite {status} internal steps into the step "
-                               f"from t = {now:.6g} s; restore a saved FMU state (fmi2SetFMUstate) to "
-                               "go on from before it")
+            raise FmuCallError(f"{self.sim.range_error(status)} (the step from t = {now:.6g} s); restore a "
+                               "saved FMU state (fmi2SetFMUstate) to go on from before it")
         if not self._invalid_reported and not self.valid():
             comp = self.sim.state.track[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ]
             j = int(np.argmax(comp))

@@ -15,6 +15,12 @@ from .variables import MODEL_IDENTIFIERS
 
 #: recommended communication step of the seat-occupant co-simulation (s): README, "Seats"
 COSIM_STEP = 1e-4
+#: the longest communication step of each seat's co-simulation that stays stable and within 1 % of
+#: the monolithic solve in T12/L1 peak force (s), measured by tools/cosim_step_limits.py over the
+#: FAA 27.562, FAA 25.562 and 12 g / 50 ms pulses (worst of the three, M50 relaxed):
+#: rigid 0.10 % at 2 ms (0.97 % at 5 ms); cushion 0.16 % at 0.1 ms, its 1 kg top unstable at 0.2 ms;
+#: stroking 0.57 % at 1 ms (1.22 % at 2 ms); suspension 0.59 % at 0.2 ms (1.07 % at 0.5 ms)
+MAX_COSIM_STEP = {"rigid": 2e-3, "cushion": 1e-4, "stroking": 1e-3, "suspension": 2e-4}
 OSP_NAMESPACE = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
 
 

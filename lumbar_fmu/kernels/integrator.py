@@ -9,7 +9,8 @@ Scheme (kick-drift-kick), per step of ``dt``::
 It is second order, symplectic for the conservative part, and costs one evaluation per step (the
 last evaluation is reused as the first of the next step). Explicit: stable while
 ``omega_max dt < 2`` for the stiffest joint mode and ``dt c / m < 2`` for the stiffest damper;
-``solve/timestep.py`` finds that limit and ``constants.DEFAULT_DT`` keeps half of it.
+``solve/timestep.py`` finds that limit from the exact linear step map, and each model's default
+step keeps ``constants.STEP_SAFETY`` of it.
 
 Between the drift and the evaluation the first-order states advance exactly over the step: the
 muscle activations toward their targets (held over the step) and the passive tissue's Prony
@@ -33,7 +34,8 @@ from .dynamics import evaluate
 from .layout import (
     DRV_VX, DRV_VZ, DRV_X, DRV_Z, IACT, IDRI, IDRV, IMC, IQ, ISEAT, ISTEP, ITIS, ITIS_L, IV,
     J_T12L1, MODE_POTTED, MP_TAU_ACT, MP_TAU_DEACT, MP_U, NG, NJ, NMC, NOUT, NPRONY, NQ, NSEAT,
-    NWORK, OPT_MODE, OPT_SACRUM_Z0, OUT_BOTTOM, OUT_COMPRESSION, OUT_DRI_X, OUT_ENERGY, OUT_FX,
+    NWORK, OPT_MAX_ACCELERATION, OPT_MAX_DEFORMATION, OPT_MIN_IAP, OPT_MODE, OPT_SACRUM_Z0,
+    OUT_BOTTOM, OUT_COMPRESSION, OUT_DRI_X, OUT_ENERGY, OUT_FX,
     OUT_FZ, OUT_IAP, OUT_MY, OUT_PAN_AZ, OUT_PELVIS_AZ, OUT_SEAT_ACC, OUT_SEAT_FEL, OUT_TORSO_AZ,
     SACRUM, TR_BOTTOM, TR_DRI_XMAX, TR_ENERGY, TR_ENERGY_AT_PEAK, TR_MAX_COMPRESSION, TR_MAX_FX,
     TR_MAX_MY, TR_MIN_FX, TR_MIN_FZ, TR_MIN_IAP, TR_MIN_MY, TR_PEAK_FX, TR_PEAK_FZ, TR_PEAK_IAP,
@@ -93,6 +95,22 @@ def track_update(track: np.ndarray, out: np.ndarray, t: float, energy: float, dr
     if p < track[TR_MIN_IAP]:
         track[TR_MIN_IAP] = p
     track[TR_ENERGY] = energy
+
+
+@njit(cache=True, inline="always")
+def out_of_range(out: np.ndarray, opt: np.ndarray, full: bool) -> bool:
+    """Whether the state at ``out`` left the model's valid range (opt OPT_MAX_DEFORMATION ...): a
+    joint compressed or pulled apart past the disc's height, a pressure below vacuum, a body
+    accelerated far beyond any input, or anything not finite (every comparison is False for NaN,
+    and a non-finite position, force or state reaches a joint's deformation or a body's
+    acceleration within a step or two). Branch-free and cheap: ``solve.simulation`` names the
+    reason from the state the run stopped in."""
+    a = opt[OPT_MAX_ACCELERATION]
+    lim = opt[OPT_MAX_DEFORMATION]
+    ok = (abs(out[OUT_TORSO_AZ]) <= a) & (abs(out[OUT_PELVIS_AZ]) <= a)
+    for j in range(NJ):
+        ok &= abs(out[OUT_COMPRESSION + j]) <= lim
+    return not (ok and (not full or out[OUT_IAP] >= opt[OPT_MIN_IAP]))
 
 
 @njit(cache=True)
@@ -168,7 +186,8 @@ def advance(y: np.ndarray, track: np.ndarray, acc: np.ndarray, out: np.ndarray, 
     ``acc`` and ``out`` hold the accelerations and outputs at the entry state (see ``prime``) and
     are left at the exit state. Every ``rec_stride`` steps the outputs are copied into the next row
     of ``rec`` (nothing when ``rec`` has no rows). Returns 0, or the 1-based step at which the state
-    stopped being finite. ``strands``, ``mus``, ``tissue``, ``iap``: all None (bare spine) or arrays.
+    left the model's valid range (``out_of_range``), the state left at that step. ``strands``,
+    ``mus``, ``tissue``, ``iap``: all None (bare spine) or arrays.
     ``seat``: None (the driver is the seat pan) or a seat's parameters (the driver is the floor and
     the pan is integrated here with the occupant: the monolithic coupled solve).
     """
@@ -253,7 +272,7 @@ def advance(y: np.ndarray, track: np.ndarray, acc: np.ndarray, out: np.ndarray, 
         out[OUT_ENERGY] = energy
         out[OUT_DRI_X] = y[IDRI]
         track_update(track, out, t, energy, y[IDRI])
-        if not (abs(out[OUT_FZ + J_T12L1]) < 1e12 and abs(out[OUT_FZ]) < 1e12 and abs(q[0]) < 1e6):
+        if out_of_range(out, opt, strands is not None):
             return k + 1
         if nrec > 0 and (k + 1) % rec_stride == 0 and row < nrec:
             for i in range(NOUT):

@@ -43,7 +43,9 @@ NCP = 8
 # Options vector
 (OPT_G, OPT_MODE, OPT_MU, OPT_TORSO_RX, OPT_TORSO_RZ, OPT_SACRUM_Z0, OPT_ACCEL_INPUT,
  OPT_POSTURE_K, OPT_POSTURE_C) = range(9)
-NOPT = 9
+# the model's valid range (constants.JOINT_DEFORMATION_LIMIT, IAP_MIN, BODY_ACCELERATION_LIMIT)
+OPT_MAX_DEFORMATION, OPT_MIN_IAP, OPT_MAX_ACCELERATION = 9, 10, 11
+NOPT = 12
 MODE_SEATED, MODE_POTTED = 0, 1
 
 # Work buffer of the force kernel: cos and sin of every body's pitch

@@ -33,7 +33,8 @@ from ..errors import InputError, seat_error
 from ..kernels.layout import (
     ABDOMEN, CP_CN, CP_CT, CP_KN, CP_KT, CP_RX, CP_RZ, CP_X0, CP_Z0, IP_ON, JG_ALPHA, JG_CA,
     JG_RLO_X, JG_RLO_Z, JG_RUP_X, JG_RUP_Z, JG_SA, MODE_POTTED, MODE_SEATED, MP_U, NB, NCP, NG, NJ,
-    NJG, NOPT, NQ, NST, NTI, NTS, OPT_ACCEL_INPUT, OPT_G, OPT_MODE, OPT_MU, OPT_POSTURE_C,
+    NJG, NOPT, NQ, NST, NTI, NTS, OPT_ACCEL_INPUT, OPT_G, OPT_MAX_ACCELERATION, OPT_MAX_DEFORMATION,
+    OPT_MIN_IAP, OPT_MODE, OPT_MU, OPT_POSTURE_C,
     OPT_POSTURE_K, OPT_SACRUM_Z0, OPT_TORSO_RX, OPT_TORSO_RZ, SACRUM, ST_ABD, ST_F0, T11, T12,
     TI_BODY, TI_C, TI_D0X, TI_D0Z, TI_K, TI_RX, TI_RZ,
 )
@@ -248,6 +249,9 @@ def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated"
     opt[OPT_TORSO_RX:OPT_TORSO_RZ + 1] = torso_pos - q_ref[3 * T11:3 * T11 + 2]
     opt[OPT_SACRUM_Z0] = q_ref[3 * SACRUM + 1]
     opt[OPT_ACCEL_INPUT] = 1.0 if accelerometer_input else 0.0
+    opt[OPT_MAX_DEFORMATION] = C.JOINT_DEFORMATION_LIMIT
+    opt[OPT_MIN_IAP] = C.IAP_MIN
+    opt[OPT_MAX_ACCELERATION] = C.BODY_ACCELERATION_LIMIT
     if seated and not muscles:
         # the bare spine's stand-in for muscle tone; with the musculature the muscles hold posture
         opt[OPT_POSTURE_K] = C.POSTURE_STIFFNESS

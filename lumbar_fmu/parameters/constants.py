@@ -338,24 +338,35 @@ TENSED_START, TENSED_BOUNDS = 0.01, (0.001, 1.0)
 # --------------------------------------------------------------------------------------------------
 # Numerics and validity
 # --------------------------------------------------------------------------------------------------
-#: Fraction of the critical step used by default (``solve/timestep.py``). *Chosen*: 0.5, the margin
-#: explicit codes keep (LS-DYNA's default scale factor is 0.9 of a conservative element estimate)
-#: plus room for the nonlinear stiffening beyond the linearisation.
-STEP_SAFETY = 0.5
+#: Fraction of the critical step an internal step may take (``solve/timestep.py``: the critical step
+#: of the integrator's exact linear step map at the model's stiffest tangents). *Chosen*: 0.9, the
+#: default time-step scale factor of explicit finite-element codes (LS-DYNA *CONTROL_TIMESTEP
+#: TSSFAC = 0.9). Every model gets the largest of NICE_STEPS within it (M50 relaxed seated: 50 us
+#: of a 62.5 us critical step; M50 bare potted: 20 us of 25.2 us).
+STEP_SAFETY = 0.9
 #: Steps offered (s): they divide 1 ms, so a 1 ms communication step is a whole number of steps.
 NICE_STEPS = (1e-4, 5e-5, 4e-5, 2.5e-5, 2e-5, 1e-5, 5e-6, 4e-6, 2.5e-6, 2e-6, 1e-6)
 #: Accepted internal step (s).
 DT_RANGE = (1e-7, 2e-4)
 #: Longest run accepted (s).
 MAX_DURATION = 60.0
-#: Default internal integration step per boundary condition (s). Set from the stability limit of the
-#: explicit integrator (``timestep.py``: critical step of the linearised model at its stiffest
-#: tangents; M50/F50/F85 seated 116-138 us, potted 41-51 us), at about half of it and dividing 1 ms.
-#: Halving it changes peak joint forces by far less than 1 % (tests/test_convergence.py).
-DEFAULT_DT = {"seated": 5.0e-5, "standing": 5.0e-5, "potted": 2.0e-5}
 #: Largest seat acceleration magnitude accepted (m/s^2): 500 g, beyond any survivable seat pulse
 #: (ejection seats and crash pulses stay under ~50 g; blast seat-pan peaks reach a few hundred g).
 MAX_SEAT_ACCELERATION = 500.0 * GRAVITY
-#: Joint compression beyond which the lumped joint law is outside its data (m): the disc height of
-#: a lumbar disc is ~10 mm; more than 6 mm of compression means the endplates would meet.
+#: Joint compression beyond which the lumped joint law is outside its data (m): past 6 mm of the
+#: ~10 mm disc height the law is extrapolated (a warning, and the FMU's ``valid`` output).
 MAX_JOINT_COMPRESSION = 6.0e-3
+
+# --------------------------------------------------------------------------------------------------
+# The model's valid range: a state beyond it is an error at onset (kernels.integrator.out_of_range)
+# --------------------------------------------------------------------------------------------------
+#: Largest joint compression or distraction (m): the height of a lumbar disc, ~10 mm (Pooni,
+#: Hukins, Harris et al. 1986, Spine 11:57: lumbar disc heights 8-12 mm). Compressed that far the
+#: endplates meet (the vertebrae fracture first: the brief's 50 % T12/L1 load needs ~1 mm); pulled
+#: that far the disc and ligaments have torn.
+JOINT_DEFORMATION_LIMIT = 10.0e-3
+#: Lowest intra-abdominal pressure (Pa, gauge): vacuum, one standard atmosphere below ambient.
+IAP_MIN = -101325.0
+#: Largest body acceleration (m/s^2): ten times the largest accepted seat input (500 g). A body the
+#: seat drives through soft tissue and viscoelastic joints cannot exceed it while the model holds.
+BODY_ACCELERATION_LIMIT = 10.0 * MAX_SEAT_ACCELERATION

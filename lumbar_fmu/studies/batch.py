@@ -8,7 +8,7 @@ A case is a flat dict of inputs:
 - ``subject``, ``activation``, ``muscles``, ``iap``;
 - ``pulse`` (a pulse spec; ``{g}`` in it is filled from the case's ``g``), ``pulse_scale``,
   ``duration`` (s; default the pulse plus 150 ms, 40 ms for the potted spine), ``dt`` (the internal
-  step, s; default the model's);
+  step, s; default the model's; checked against the model's stable limit unless ``dt_checked``);
 - ``seat`` and its parameters as ``seat.<name>``;
 - any of the 28 study variables (``parameters.study_variables``) by name.
 
@@ -29,13 +29,16 @@ import numpy as np
 from .. import checks
 from ..analysis.risk import driz_from_peak, t12l1_risk
 from ..analysis.summary import track_peaks
-from ..errors import CaseError, LumbarFmuError, require
+from seats.parameters import SeatError, check_kind, values
+
+from ..errors import CaseError, LumbarFmuError, require, seat_error
 from ..experiments.potted import sacral_input
 from ..experiments.pulses import parse_pulse
 from ..kernels.layout import (
     J_L5S1, J_T12L1, NJ, SEAT_E, SEAT_P, TR_BOTTOM, TR_DRI_XMAX, TR_MAX_COMPRESSION, TR_MIN_IAP,
     TR_PEAK_IAP, TR_PELVIS_AZ, TR_SEAT_FEL, TR_T_TORSO, TR_TORSO_AZ,
 )
+from ..model.assembly import design_occupant_mass
 from ..model.occupant import DEFAULT_ACTIVATION, Occupant
 from ..model.study_parameters import model_parameters
 from ..parameters import constants as C
@@ -45,7 +48,7 @@ from ..parameters.subjects import get_subject
 from ..solve.inputs import input_table
 from ..solve.simulation import Simulation
 
-__all__ = ["CaseError", "run_case", "run_cases"]
+__all__ = ["CaseError", "check_case", "check_cases", "run_case", "run_cases"]
 
 EXPERIMENTS = ("seated", "subfailure")
 DEFAULTS = {"experiment": "seated", "subject": "M50", "activation": DEFAULT_ACTIVATION, "muscles": True,
@@ -66,12 +69,72 @@ def _split(case: dict) -> tuple[dict, dict, dict]:
     return c, seat_params, variables
 
 
+def _pulse_spec(c: dict) -> str:
+    spec = str(c["pulse"]) if c["experiment"] == "seated" else "sacral-3mm"
+    if "{" in spec:
+        try:
+            spec = spec.format(**c)
+        except (KeyError, IndexError) as exc:
+            raise CaseError(f"pulse {spec!r} names {{{exc.args[0]}}} but the case gives no "
+                            f"{exc.args[0]!r}") from None
+        except ValueError as exc:
+            raise CaseError(f"pulse {spec!r}: {exc}") from None
+    return spec
+
+
+def check_case(case: dict) -> None:
+    """Raise an error naming what makes ``case`` unrunnable (before anything runs): the experiment,
+    subject, activation, pulse and its placeholders, numbers, duration, step, seat and parameters."""
+    if not isinstance(case, dict):
+        raise CaseError(f"a case is a table of inputs, got {case!r}")
+    try:
+        c, seat_params, variables = _split(case)
+    except (TypeError, ValueError) as exc:
+        raise CaseError(f"a seat parameter or study variable is not a number ({exc})") from None
+    if c["experiment"] not in EXPERIMENTS:
+        raise CaseError(f"unknown experiment {c['experiment']!r}: accepted {', '.join(EXPERIMENTS)}")
+    subject = get_subject(c["subject"])
+    Occupant(subject.name, c["activation"], bool(c["muscles"]), bool(c["iap"])).targets()
+    checks.in_range("pulse_scale", c["pulse_scale"], -10.0, 10.0)
+    if c["experiment"] == "seated":
+        parse_pulse(_pulse_spec(c))
+    if c.get("duration") is not None:
+        checks.in_range("duration", c["duration"], 0.0, C.MAX_DURATION, "s", error=CaseError, low_open=True)
+    if c.get("dt") is not None and not (isinstance(c["dt"], float) and math.isnan(c["dt"])):
+        checks.in_range("dt", c["dt"], *C.DT_RANGE, "s", error=CaseError)
+    try:
+        if c["seat"] != "rigid" and c["experiment"] != "seated":
+            raise CaseError(f"a {c['seat']} seat needs the seated experiment")
+        values(check_kind(c["seat"]), design_occupant_mass(), **seat_params)
+    except SeatError as exc:
+        raise seat_error(exc) from None
+    model_parameters(variables)
+
+
+def check_cases(cases: list[dict]) -> None:
+    """Check every case (``check_case``); CaseError with one line per kind of error (how many cases,
+    the first of them) when any cannot run."""
+    kinds: dict[str, list] = {}
+    for k, case in enumerate(cases):
+        try:
+            check_case(case)
+        except (LumbarFmuError, ValueError, TypeError) as exc:
+            key = f"{type(exc).__name__}: {str(exc)[:40]}"
+            kinds.setdefault(key, [case.get("case", k) if isinstance(case, dict) else k, exc, 0])[2] += 1
+    if kinds:
+        n = sum(v[2] for v in kinds.values())
+        lines = [f"{count} case(s), first case {first}: {type(exc).__name__}: {exc}"
+                 for first, exc, count in kinds.values()]
+        raise CaseError(f"{n} of {len(cases)} cases cannot run:\n  " + "\n  ".join(lines))
+
+
 def _simulation(c: dict, seat_params: dict, variables: dict) -> Simulation:
     boundary = "seated" if c["experiment"] == "seated" else "potted"
     dt = c.get("dt")
     dt = None if dt is None or (isinstance(dt, float) and math.isnan(dt)) else float(dt)
     key = (boundary, c["subject"], str(c["activation"]), bool(c["muscles"]), bool(c["iap"]), c["seat"],
-           tuple(sorted(seat_params.items())), tuple(sorted(variables.items())), dt)
+           tuple(sorted(seat_params.items())), tuple(sorted(variables.items())), dt,
+           bool(c.get("dt_checked", False)))
     sim = _cache.get(key)
     if sim is not None:
         _cache.move_to_end(key)
@@ -81,7 +144,8 @@ def _simulation(c: dict, seat_params: dict, variables: dict) -> Simulation:
     occ = Occupant(get_subject(c["subject"]).name, c["activation"], bool(c["muscles"]), bool(c["iap"]))
     model = occ.model(boundary, joints=joints, muscle_params=muscles, body=body,
                       seat=c["seat"] if boundary == "seated" else "rigid", seat_params=seat_params or None)
-    sim = Simulation(model, dt)
+    # a study's own step (sensitivity.study_step) was checked at the stiffest corner of its ranges
+    sim = Simulation(model, dt, check_dt=not c.get("dt_checked", False))
     _cache[key] = sim
     if len(_cache) > CACHE_SIZE:
         _cache.popitem(last=False)
@@ -89,9 +153,7 @@ def _simulation(c: dict, seat_params: dict, variables: dict) -> Simulation:
 
 
 def _inputs(c: dict, sim: Simulation) -> tuple[np.ndarray, float]:
-    spec = str(c["pulse"]) if c["experiment"] == "seated" else "sacral-3mm"
-    if "{" in spec:
-        spec = spec.format(**c)
+    spec = _pulse_spec(c)
     key = (spec, float(c["pulse_scale"]), c.get("duration"), sim.dt, sim.accelerometer_input, sim.gravity)
     hit = _inputs_cache.get(key)
     if hit is None:
@@ -119,15 +181,13 @@ def _make_inputs(c: dict, spec: str, sim: Simulation) -> tuple[np.ndarray, float
 
 def run_case(case: dict) -> dict:
     """Responses of one case (see the module docstring)."""
+    check_case(case)
     c, seat_params, variables = _split(case)
-    if c["experiment"] not in EXPERIMENTS:
-        raise CaseError(f"unknown experiment {c['experiment']!r}: accepted {', '.join(EXPERIMENTS)}")
     sim = _simulation(c, seat_params, variables)
     ain, duration = _inputs(c, sim)
     status = sim.advance(ain)
     if status:
-        raise CaseError(f"the state stopped being finite at step {status} (t = {status * sim.dt:.4g} s): "
-                        "the model is unstable for these inputs")
+        raise sim.range_error(status)
     tr = sim.track
     y = sim.state.y
     out: dict = {}

@@ -14,7 +14,12 @@ finished cases and loses nothing.
   single-threaded worker process per core) or the address of a running scheduler
   (``tcp://host:8786``); the workers need lumbar-fmu installed;
 - a progress bar (tqdm, on stderr) counts the cases while it runs;
-- at the end the parts are gathered into ``out_dir/results.parquet``, sorted by case.
+- at the end the parts are gathered into ``out_dir/results.parquet``, sorted by case;
+- the cases are checked before any work starts (``batch.check_cases``: one line per kind of error);
+  a case that fails while it runs (it left the model's valid range) is a row with its ``error``,
+  and ``info["failed"]`` counts them with the first error of each kind;
+- a part file that is damaged, partial or not Parquet is detected at a restart and its chunk run
+  again.
 """
 from __future__ import annotations
 
@@ -25,8 +30,8 @@ import sys
 import time
 from pathlib import Path
 
-from ..errors import StudyError, require
-from .batch import run_cases
+from ..errors import InputError, StudyError, require
+from .batch import check_cases, run_cases
 
 __all__ = ["DEFAULT_CHUNK", "StudyError", "execute", "fingerprint"]
 
@@ -56,7 +61,40 @@ def _prepare(cases: list[dict], out_dir: Path, chunk: int, meta: dict) -> list[i
     for tmp in parts.glob("*.tmp"):
         tmp.unlink()
     n_chunks = (len(cases) + chunk - 1) // chunk
-    return [i for i in range(n_chunks) if not (parts / f"part-{i:05d}.parquet").is_file()]
+    pending = []
+    for i in range(n_chunks):
+        path = parts / f"part-{i:05d}.parquet"
+        expected = len(cases[i * chunk:(i + 1) * chunk])
+        rows = _rows(path) if path.is_file() else expected
+        if rows != expected:
+            why = "not a readable Parquet file" if rows is None else f"{rows} of its {expected} rows"
+            print(f"note: {path} is damaged or partial ({why}): its chunk runs again", file=sys.stderr)
+            path.unlink()
+        if not path.is_file():
+            pending.append(i)
+    return pending
+
+
+def _rows(path: Path) -> int | None:
+    """Rows of a Parquet part, or None when it cannot be read."""
+    try:
+        import pyarrow.parquet as pq
+
+        return pq.ParquetFile(path).metadata.num_rows
+    except Exception:  # any unreadable file: a kill mid-write without the atomic rename, a stray file
+        return None
+
+
+def failure_summary(df: object) -> dict:
+    """Failed cases of a result table: how many, and the first error of each kind."""
+    if not len(df) or "status" not in df:
+        return {"failed": 0, "errors": {}}
+    failed = df[df["status"] != 0]
+    first: dict[str, str] = {}
+    for case, err in zip(failed["case"], failed["error"]):
+        kind = str(err).split(":", 1)[0]
+        first.setdefault(kind, f"case {case}: {err}")
+    return {"failed": int(len(failed)), "errors": first}
 
 
 def _write_part(df: object, path: Path) -> None:
@@ -79,6 +117,9 @@ def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None =
     pd = require("pandas", "studies")
     tqdm = require("tqdm", "studies").tqdm
 
+    if not (isinstance(chunk, int) and chunk >= 1):
+        raise InputError(f"chunk = {chunk!r} cases per task: it must be a whole number >= 1")
+    check_cases(cases)
     out_dir = Path(out_dir)
     for k, c in enumerate(cases):
         c.setdefault("case", k)
@@ -129,7 +170,7 @@ def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None =
     finally:
         bar.close()
     wall = time.perf_counter() - t0
-    files = sorted(parts.glob("part-*.parquet"))
+    files = [parts / f"part-{i:05d}.parquet" for i in range((len(cases) + chunk - 1) // chunk)]
     df = pd.concat([pd.read_parquet(f) for f in files], ignore_index=True) if files else pd.DataFrame()
     if len(df):
         df = df.sort_values("case", kind="stable").reset_index(drop=True)
@@ -137,7 +178,8 @@ def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None =
         raise StudyError(f"{out_dir}: {len(df)} result rows for {len(cases)} cases")
     df.to_parquet(out_dir / "results.parquet", index=False)
     run_s = t0 + wall - t_ready
-    return df, {"wall_s": wall, "startup_s": t_ready - t0, "cases_run": n_pending,
+    return df, {**failure_summary(df), "cases": len(cases), "wall_s": wall, "startup_s": t_ready - t0,
+                "cases_run": n_pending,
                 "cases_resumed": len(cases) - n_pending, "workers": workers_used, "chunk": chunk,
                 "cases_per_min": (n_pending / wall * 60.0) if n_pending and wall > 0 else None,
                 "cases_per_min_after_startup": (n_pending / run_s * 60.0) if n_pending and run_s > 0 else None}

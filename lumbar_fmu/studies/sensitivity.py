@@ -5,13 +5,13 @@ linear metamodel without interactions (least squares on the variables scaled to 
 """
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from ..analysis.summary import json_text
 from ..errors import InputError
 from ..model.occupant import Occupant
 from ..model.study_parameters import model_parameters
@@ -57,9 +57,8 @@ _STIFF_CORNER = {"ComSF": "high", "BendSF": "high", "ShearSF": "high", "DMPtSF":
 
 def study_step(experiment: str = "subfailure", subject: str = "M50", activation: str = "relaxed") -> float:
     """One internal step (s) stable for every case of the study: the model's default step rule
-    (``timestep.default_step``: half the critical step, rounded down to a plain value) at the
-    stiffest, most damped, lightest corner of the ranges."""
-
+    (``timestep.default_step``: within STEP_SAFETY of the critical step, rounded down to a plain
+    value) at the stiffest, most damped, lightest corner of the ranges."""
     corner = {v.name: (v.high if _STIFF_CORNER[v.name] == "high" else v.low)
               for v in study_variables() if v.name in _STIFF_CORNER}
     joints, muscles, body = model_parameters(corner)
@@ -76,7 +75,7 @@ def sensitivity_cases(n: int, seed: int, experiment: str = "subfailure", dt: flo
     x = lhs_samples(n, seed, variables)
     if dt is None:
         dt = study_step(experiment, fixed.get("subject", "M50"), fixed.get("activation", "relaxed"))
-    return [{"case": i, "experiment": experiment, "dt": dt, **fixed,
+    return [{"case": i, "experiment": experiment, "dt": dt, "dt_checked": True, **fixed,
              **{v.name: float(x[i, k]) for k, v in enumerate(variables)}} for i in range(n)]
 
 
@@ -121,8 +120,17 @@ def metamodel(x: np.ndarray, y: np.ndarray, names: list[str], lo: np.ndarray, hi
     ss = float(np.sum((y - y.mean()) ** 2))
     r2 = 1.0 - float(np.sum((y - pred) ** 2)) / ss if ss > 0 else math.nan
     per_unit = coef[1:] / (0.5 * (hi - lo))
-    return {"intercept": float(coef[0]), "coef_half_range": dict(zip(names, map(float, coef[1:]))),
-            "coef_per_unit": dict(zip(names, map(float, per_unit))), "r2": r2, "n": int(len(y))}
+    n, p = len(y), len(names)
+    dof = n - p - 1  # residual degrees of freedom
+    out = {"intercept": float(coef[0]), "coef_half_range": dict(zip(names, map(float, coef[1:]))),
+           "coef_per_unit": dict(zip(names, map(float, per_unit))), "r2": r2, "n": int(n),
+           "predictors": p, "dof": int(dof),
+           "r2_adjusted": (1.0 - (1.0 - r2) * (n - 1) / dof) if dof > 0 and math.isfinite(r2) else math.nan}
+    if dof <= 0:
+        out["caveat"] = (f"{n} cases for {p} variables and an intercept: the fit passes through every case "
+                         f"(R^2 = 1 by construction, no residual degrees of freedom); it needs more than "
+                         f"{p + 1} cases to mean anything")
+    return out
 
 
 @dataclass
@@ -210,6 +218,5 @@ def sensitivity(n: int = 44, seed: int = 1, *, experiment: str = "subfailure", o
         folder.mkdir(parents=True, exist_ok=True)
         res.info["plots"] = [str(res.tornado(r, folder / f"{r}.png")) for r in res.responses
                              if r in res.metamodels]
-    (out / "sensitivity.json").write_text(json.dumps(res.to_json(), indent=2, default=float),
-                                          encoding="utf-8")
+    (out / "sensitivity.json").write_text(json_text(res.to_json()), encoding="utf-8")
     return res

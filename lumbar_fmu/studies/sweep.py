@@ -25,15 +25,16 @@ one panel per subject.
 from __future__ import annotations
 
 import itertools
-import json
 from pathlib import Path
 
 from seats.parameters import SeatError, check_kind, values
 
-from ..errors import MissingExtraError, SpecError, require, seat_error
+from ..analysis.summary import json_text
+from ..errors import CaseError, MissingExtraError, SpecError, require, seat_error
 from ..model.assembly import design_occupant_mass
 from ..parameters.study_variables import study_variables
 from ..parameters.subjects import get_subject
+from .batch import check_cases
 from .execution import DEFAULT_CHUNK, execute
 
 __all__ = ["SpecError", "read_spec", "sweep", "sweep_cases"]
@@ -82,14 +83,19 @@ def _cases(spec: dict) -> list[dict]:
     activations = _list(spec.get("activations", ["relaxed"]))
     seats = [check_kind(s) for s in _list(spec.get("seats", ["rigid"]))]
     seat_params = spec.get("seat_params", {}) or {}
+    variables = spec.get("variables", {}) or {}
+    for key, table in (("seat_params", seat_params), ("variables", variables)):
+        if not isinstance(table, dict):
+            raise SpecError(f"{key} = {table!r}: expected a table ([{key}] ...)")
     for s, params in seat_params.items():
+        if not isinstance(params, dict):
+            raise SpecError(f"seat_params.{s} = {params!r}: expected a table of parameter = value(s)")
         if s not in seats:
             raise SpecError(f"seat_params.{s}: {s} is not among the seats {seats}")
         for k, v in params.items():  # names and ranges checked early
             for x in _list(v):
                 values(s, design_occupant_mass(), **{k: x})
     known = {v.name for v in study_variables()}
-    variables = spec.get("variables", {}) or {}
     bad = sorted(set(variables) - known)
     if bad:
         raise SpecError(f"unknown study variable(s) {', '.join(bad)}: accepted {', '.join(sorted(known))}")
@@ -112,6 +118,10 @@ def _cases(spec: dict) -> list[dict]:
         c["case"] = i
     if not cases:
         raise SpecError("the sweep spec makes no case")
+    try:
+        check_cases(cases)
+    except CaseError as exc:
+        raise SpecError(f"sweep spec: {exc}") from None
     return cases
 
 
@@ -141,6 +151,5 @@ def sweep(spec_path: "str | Path", out: "str | Path" = "sweep", *, scheduler: st
 
         info["plot"] = str(plot_sweep_risk(table, severity_key(spec), out / "risk_vs_severity.png",
                                            spec.get("name", "")))
-    (out / "sweep.json").write_text(json.dumps({"spec": spec, **info}, indent=2, default=str),
-                                    encoding="utf-8")
+    (out / "sweep.json").write_text(json_text({"spec": spec, **info}), encoding="utf-8")
     return table, info

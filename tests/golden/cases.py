@@ -55,7 +55,7 @@ def _run(args: dict) -> dict:
         out[f"muscle.{g}.static"] = r.static[OUT_MUSCLE + i]
         out[f"muscle.{g}.peak"] = float(np.max(r.rec[:, OUT_MUSCLE + i]))
     for k, v in j["seat"].items():
-        if k != "name":
+        if isinstance(v, (int, float)):  # not the name, nor the stroking seat's explanatory note
             out[f"seat.{k}"] = float(v)
     return out
 

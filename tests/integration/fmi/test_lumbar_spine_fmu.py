@@ -213,6 +213,75 @@ def test_bad_input_is_discarded_and_the_host_survives(lumbar_fmu_path):
     assert math.isfinite(r["after"])
 
 
+def test_a_severe_pulse_is_an_error_at_onset_not_a_climb_to_62_kN(lumbar_fmu_path):
+    # before: fmi2OK while T12L1.Fz climbed 5 -> 62 kN and iap.p fell to -13.7 kPa; "state stopped
+    # being finite" at 0.114 s. Now the step where a joint leaves the valid range is refused with the
+    # API's message (pythonfmu: fmi2Discard, see the adapter) and so is every step after it.
+    from lumbar_fmu.experiments.pulses import parse_pulse
+
+    p = parse_pulse("halfsine:100g:200ms")
+    t = np.arange(0.0, 0.3, 1e-3)
+    r = in_subprocess("""
+    h = Host(FMU_PATH, "severe")
+    peaks, status = [0.0, 0.0, 0.0], 0
+    for k, az in enumerate(AZ):
+        h.set("seat.az", az)
+        try:
+            h.step(1e-3)
+        except Exception as e:
+            status = e.status
+            break
+        peaks = [max(peaks[0], abs(h.get("T12L1.Fz"))), max(peaks[1], abs(h.get("L5S1.Fz"))),
+                 max(peaks[2], abs(h.get("iap.p")))]
+    try:
+        h.step(1e-3)
+        after = 0
+    except Exception as e:
+        after = e.status
+    h.close()
+    print(json.dumps({"k": k, "status": status, "after": after, "peaks": peaks,
+                      "log": [m for _, _, m in h.log]}))
+    """.replace("AZ", repr([float(a) for a in p.az(t)])), lumbar_fmu_path, HEADER)
+    assert r["status"] == DISCARD and r["after"] == DISCARD
+    # the API's onset, 0.09995 s, falls in the 100th communication step (held input: within a step)
+    assert r["k"] in (99, 100)
+    log = "\n".join(r["log"])
+    assert "joint L5S1 pulled apart 10.0 mm, past the 10 mm the disc and ligaments hold" in log
+    assert "do_step refused" in log
+    # up to the refusal the outputs stay physical: tens of kN at most, IAP below one atmosphere
+    assert r["peaks"][0] < 20e3 and r["peaks"][1] < 20e3 and r["peaks"][2] < 101325.0
+
+
+@pytest.mark.parametrize("name, value, message", [
+    ("subject", "7", "parameter subject = 7 is not accepted: 1 (M50), 2 (F50), 3 (F85)"),
+    ("activation", "-1", "parameter activation = -1"),
+    ("gravity", "math.nan", "parameter gravity = nan"),
+])
+def test_each_bad_parameter_is_fatal_with_its_reason(lumbar_fmu_path, name, value, message):
+    # before: fmi2OK from exitInitializationMode. pythonfmu 0.7 has no fmi2Error path out of it (any
+    # exception becomes fmi2Fatal): fatal, naming the parameter and its accepted values
+    r = in_subprocess(f"""
+    h = Host(FMU_PATH, "bad", init=False)
+    h.fmu.setupExperiment(startTime=0.0)
+    h.fmu.enterInitializationMode()
+    h.set({name!r}, {value})
+    try:
+        h.fmu.exitInitializationMode()
+        status = 0
+    except Exception as e:
+        status = e.status
+    h.fmu.freeInstance()
+    g = Host(FMU_PATH, "good")
+    g.step(1e-3)
+    ok = g.get("T12L1.Fz")
+    g.close()
+    print(json.dumps({{"status": status, "ok": ok, "log": [m for _, _, m in h.log]}}))
+    """, lumbar_fmu_path, HEADER)
+    assert r["status"] == FATAL
+    assert message in "\n".join(r["log"]), r["log"]
+    assert math.isfinite(r["ok"])
+
+
 def test_bad_parameters_and_call_order(lumbar_fmu_path):
     # pythonfmu 0.7 turns any Python exception into fmi2Fatal: a bad parameter stops the instance at
     # exitInitializationMode with fmi2Fatal and its reason; the host terminates and frees it and
@@ -258,8 +327,9 @@ def test_bad_parameters_and_call_order(lumbar_fmu_path):
     assert math.isfinite(r["still_stepping"])
 
 
-def test_a_rejected_state_blob_is_fatal_once_and_harmless(lumbar_fmu_path):
-    # once: pythonfmu 0.7 crashes its host on a second fatal status of an instance
+def test_rejected_state_blobs_are_fatal_and_harmless(lumbar_fmu_path):
+    # two fatal statuses on one instance, then a garbage collection: pythonfmu 0.7 used to crash
+    # the host here (SIGSEGV; pythonfmu_adapter._fatal_safe)
     r = in_subprocess("""
     h = Host(FMU_PATH, "blob")
     h.step(1e-3)
@@ -276,9 +346,11 @@ def test_a_rejected_state_blob_is_fatal_once_and_harmless(lumbar_fmu_path):
     g.step(1e-3)
     ok = g.get("T12L1.Fz")
     g.close()
+    import gc
+    gc.collect()
     print(json.dumps({"statuses": statuses, "ok": ok, "log": [m for _, _, m in h.log]}))
     """, lumbar_fmu_path, HEADER)
-    assert r["statuses"] == [FATAL, OK]
+    assert r["statuses"] == [FATAL, FATAL]
     log = "\n".join(r["log"])
     assert "not a serialised state of this FMU (unreadable bytes)" in log
     assert "a state of 'SeatRigid', not of LumbarSpine" in log

@@ -12,6 +12,7 @@ from fmu_host import HEADER, in_subprocess
 from lumbar_fmu.experiments.pulses import parse_pulse
 from lumbar_fmu.experiments.seated import run
 from lumbar_fmu.fmi.cosim import COSIM_STEP, CosimError, cosim
+from lumbar_fmu.fmi.structure import MAX_COSIM_STEP
 from lumbar_fmu.fmi.variables import MODEL_IDENTIFIERS, design_static_load
 from lumbar_fmu.model.assembly import design_occupant_mass
 from seats.parameters import KINDS, values
@@ -149,12 +150,28 @@ def test_cosim_matches_monolithic_at_the_documented_step(fmu_dir, monolithic, ki
     assert r["risk"]["T12L1"] == pytest.approx(ref["risk"]["T12L1"], rel=0.1)
 
 
-def test_cosim_too_long_a_step_fails_cleanly(fmu_dir):
-    # the light cushion top makes explicit coupling unstable at 1 ms: an FMU error, not a crash
-    with pytest.raises(CosimError, match="failed: an FMU reported an error"):
+@pytest.mark.parametrize("kind", KINDS)
+def test_cosim_within_one_percent_at_the_longest_accepted_step(fmu_dir, monolithic, kind):
+    # structure.MAX_COSIM_STEP, measured by tools/cosim_step_limits.py: the longest step cosim accepts
+    r = cosim("faa-27.562-b1", kind, step=MAX_COSIM_STEP[kind], fmu_dir=fmu_dir).to_json()
+    ref = monolithic[("faa-27.562-b1", kind)]
+    assert r["peak"]["T12L1"]["Fz"] == pytest.approx(ref["peak"]["T12L1"]["Fz"], rel=0.01)
+    with pytest.raises(CosimError, match="beyond the"):
+        cosim("faa-27.562-b1", kind, step=2 * MAX_COSIM_STEP[kind], fmu_dir=fmu_dir)
+
+
+def test_cosim_too_long_a_step_is_refused_or_fails_cleanly(fmu_dir):
+    # beyond each seat's measured limit the step is refused before anything runs
+    with pytest.raises(CosimError, match=r"0.01 s is beyond the 0.001 s at which the stroking seat"):
+        cosim("faa-27.562-b1", "stroking", step=0.01, fmu_dir=fmu_dir)
+    with pytest.raises(CosimError, match=r"0.001 s is beyond the 0.0001 s at which the cushion seat"):
         cosim("faa-27.562-b1", "cushion", step=1e-3, fmu_dir=fmu_dir)
     with pytest.raises(CosimError, match="outside the accepted range"):
         cosim("faa-27.562-b1", "cushion", step=0.5, fmu_dir=fmu_dir)
+    # forced through, the light cushion top makes the coupling unstable at 1 ms: the occupant leaves
+    # its valid range, its FMU reports an error, and the co-simulation stops cleanly
+    with pytest.raises(CosimError, match="failed: an FMU reported an error"):
+        cosim("faa-27.562-b1", "cushion", step=1e-3, fmu_dir=fmu_dir, check_step=False)
 
 
 def test_cli_cosim_json(fmu_dir, cli_env):
@@ -202,7 +219,7 @@ def test_many_instantiations_in_one_process(fmu_dir):
     r = in_subprocess("""
     from lumbar_fmu.fmi.cosim import cosim
     peaks = [cosim("halfsine:10g:50ms", ["rigid", "stroking"][i % 2], fmu_dir=DIR, duration=0.02,
-                   step=1e-3).to_json()["peak"]["T12L1"]["Fz"] for i in range(6)]
+                   step=5e-4).to_json()["peak"]["T12L1"]["Fz"] for i in range(6)]
     hosts = [Host(DIR + "/SeatRigid.fmu", f"s{i}") for i in range(20)]
     for h in hosts:
         h.step(1e-3)

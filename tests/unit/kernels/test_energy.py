@@ -19,7 +19,7 @@ from lumbar_fmu.kernels.layout import (
 from lumbar_fmu.model.assembly import build_model
 from lumbar_fmu.solve.equilibrium import static_equilibrium
 from lumbar_fmu.solve.simulation import Simulation
-from lumbar_fmu.solve.timestep import linearised
+from lumbar_fmu.solve.tangent import stiffness_matrix
 
 
 def conservative(model):
@@ -87,7 +87,8 @@ def test_energy_conserved_without_damping(case):
     es, sim = trace(model, case, dt)
     e_pert = es[0] - energy_at_rest(sim)
     q, m = static_equilibrium(sim.model)
-    mm, k, _ = linearised(m, q)
+    idx = np.flatnonzero(m.free > 0)
+    mm, k = np.diag(m.mass[idx]), stiffness_matrix(m, q, idx)
     w_max = float(np.sqrt(np.max(np.linalg.eigvals(np.linalg.solve(mm, k)).real)))
     bound = (w_max * dt) ** 2 / 8.0 * max(e_pert, 1e-12)
     dev = np.max(np.abs(es - es[0]))

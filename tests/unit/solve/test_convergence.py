@@ -12,9 +12,14 @@ import pytest
 from lumbar_fmu.experiments.potted import sacral_displacement
 from lumbar_fmu.experiments.seated import run
 from lumbar_fmu.model.assembly import build_model
+from lumbar_fmu.model.occupant import Occupant
 from lumbar_fmu.parameters import constants as C
 from lumbar_fmu.parameters.constants import STEP_SAFETY as SAFETY
+from lumbar_fmu.solve.simulation import Simulation
 from lumbar_fmu.solve.timestep import critical_step
+
+POTTED_DT = 2e-5  # M50's default potted step (Simulation(...).dt)
+SEATED_DT = 5e-5  # M50 relaxed and bare, seated
 
 
 def _order(histories):
@@ -31,7 +36,7 @@ def _seated(dt, **kw):
 
 
 def test_potted_spine_is_second_order():
-    dt = C.DEFAULT_DT["potted"]
+    dt = POTTED_DT
     runs = [sacral_displacement("subfailure", dt=h) for h in (dt, dt / 2, dt / 4)]
     e, order = _order([(r.time, r.fz[:, 5]) for r in runs])
     print(f"potted: errors {e} N, order {order:.2f}")
@@ -40,7 +45,7 @@ def test_potted_spine_is_second_order():
 
 
 def test_seated_bare_spine_is_second_order():
-    dt = C.DEFAULT_DT["seated"]
+    dt = SEATED_DT
     e, order = _order([_seated(h, activation="none", muscles=False, iap=False) for h in (dt, dt / 2, dt / 4)])
     print(f"seated bare: errors {e} N, order {order:.2f}")
     assert order >= 1.8
@@ -50,7 +55,7 @@ def test_seated_bare_spine_is_second_order():
 def test_full_model_is_first_order_with_a_small_error():
     # the strands' zero-order hold over MUSCLE_UPDATE_EVERY steps makes the full model first order
     assert C.MUSCLE_UPDATE_EVERY == 2
-    dt = C.DEFAULT_DT["seated"]
+    dt = SEATED_DT
     hist = [_seated(h) for h in (dt, dt / 2, dt / 4)]
     e, order = _order(hist)
     print(f"seated full: errors {e} N, order {order:.2f}")
@@ -58,17 +63,42 @@ def test_full_model_is_first_order_with_a_small_error():
     assert e[0] < 1e-4 * np.max(hist[0][1])  # 50 us: within 0.01 % of the peak
 
 
+def test_the_default_steps():
+    assert Simulation(Occupant("M50", "none", False, False).model("potted")).dt == POTTED_DT
+    assert Simulation(Occupant("M50", "none", False, False).model("seated")).dt == SEATED_DT
+    assert Simulation(Occupant("M50", "relaxed").model("seated")).dt == SEATED_DT
+
+
 @pytest.mark.parametrize("subject", ["M50", "F50", "F85"])
 @pytest.mark.parametrize("boundary", ["seated", "potted", "standing"])
-@pytest.mark.parametrize("muscles", [False, True])
-def test_default_step_within_stability_limit(subject, boundary, muscles):
-    kw = dict(muscles=True, iap=True, activation=[0.5] * 11) if muscles else {}
-    crit = critical_step(build_model(subject, boundary, **kw))
-    assert C.DEFAULT_DT[boundary] <= SAFETY * crit * 1.0001
+@pytest.mark.parametrize("state", ["bare", "relaxed", "tensed"])
+def test_default_step_within_stability_limit(subject, boundary, state):
+    occ = Occupant(subject, "none", False, False) if state == "bare" else Occupant(subject, state)
+    sim = Simulation(occ.model(boundary))
+    crit = critical_step(sim.model, sim.q_static)
+    assert SAFETY * crit / 2 < sim.dt <= SAFETY * crit * (1 + 1e-6)  # the largest nice step within it
 
 
-def test_beyond_the_critical_step_the_integrator_diverges():
-    # the stability limit is real: 10 % past the critical step of the potted spine, it blows up
-    h = 1.1 * critical_step(build_model("M50", "potted"))
-    r = sacral_displacement("subfailure", dt=h)
-    assert r.status > 0 or not np.all(np.abs(r.fz) < 1e6)
+@pytest.mark.parametrize("fraction,diverges", [(1.1, True), (0.95, False)])
+def test_the_critical_step_is_where_the_integrator_diverges(fraction, diverges):
+    # the exact linear step map predicts the real run: past the critical step of the potted spine
+    # its subfailure run blows up, inside it (the joint laws at their stiffest) it does not
+    from lumbar_fmu.experiments.potted import sacral_input
+
+    ref = Simulation(build_model("M50", "potted"))
+    h = fraction * critical_step(ref.model, ref.q_static)
+    sim = Simulation(build_model("M50", "potted"), h, check_dt=False)
+    _, ain = sacral_input(3e-3, 0.04, h)
+    status = sim.advance(ain)
+    if diverges:
+        assert status > 0
+    else:
+        assert status == 0 and abs(sim.track[5] / 924.0 - 1) < 0.01  # TR_PEAK_FZ of T12/L1
+
+
+def test_a_step_beyond_the_limit_is_refused():
+    from lumbar_fmu.errors import InputError
+
+    with pytest.raises(InputError, match=r"internal step 0.0001 s is beyond this model's stable limit of "
+                                         r"5.62e-05 s \(0.9 x its critical step 6.25e-05 s"):
+        run("halfsine:10g:50ms", dt=1e-4)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from lumbar_fmu.errors import CaseError
+from lumbar_fmu.errors import InputError, ModelRangeError
 from lumbar_fmu.experiments.seated import run
 from lumbar_fmu.studies.batch import run_case, run_cases
 
@@ -28,16 +28,19 @@ def test_batch_case_equals_the_single_run_api():
     assert run_case(case) == b
 
 
-def test_a_diverging_case_is_a_case_error_in_its_row():
-    # 0.2 ms is past the seated model's stable step (about 0.12 ms): the state blows up, and the
-    # batch says so in that case's row while the others run
-    with pytest.raises(CaseError, match="stopped being finite"):
-        run_case({"pulse": "halfsine:10g:50ms", "duration": 0.05, "dt": 2e-4})
-    df = run_cases([{"pulse": "halfsine:10g:50ms", "duration": 0.05, "dt": 2e-4},
-                    {"pulse": "halfsine:10g:50ms", "duration": 0.05}])
-    assert list(df["status"]) == [-1, 0]
-    assert df["error"][0].startswith("CaseError: the state stopped being finite")
-    assert df["T12L1.Fz_peak"][1] > 0
+def test_an_unstable_step_is_refused_and_a_divergence_is_a_range_error():
+    # 0.2 ms is past the seated model's stable limit (56 us): refused before it runs; forced through
+    # (a study that vouches for its step, dt_checked), the state blows up and the row says so
+    unstable = {"pulse": "halfsine:10g:50ms", "duration": 0.05, "dt": 2e-4}
+    with pytest.raises(InputError, match="beyond this model's stable limit"):
+        run_case(unstable)
+    with pytest.raises(ModelRangeError, match="at t = .* s .*: the input is beyond what the model describes"):
+        run_case({**unstable, "dt_checked": True})
+    df = run_cases([unstable, {**unstable, "dt_checked": True}, {"pulse": "halfsine:10g:50ms", "duration": 0.05}])
+    assert list(df["status"]) == [-1, -1, 0]
+    assert df["error"][0].startswith("InputError: internal step 0.0002 s is beyond")
+    assert df["error"][1].startswith("ModelRangeError: at t = ")
+    assert df["T12L1.Fz_peak"][2] > 0
 
 
 def test_bad_case_is_reported_not_lost():
