@@ -228,7 +228,7 @@ def _study_args(q: argparse.ArgumentParser) -> None:
 
 def parser() -> argparse.ArgumentParser:
     """The ``lumbar-fmu`` argument parser."""
-    from .fmi.structure import COSIM_STEP
+    from .fmi.structure import COSIM_STEP, MAX_COSIM_STEP
 
     p = argparse.ArgumentParser(prog="lumbar-fmu", description="Lumbar spine occupant model for "
                                 "vertical impact: joint loads T11/T12-L5/S1 and injury risk.")
@@ -297,7 +297,8 @@ def parser() -> argparse.ArgumentParser:
     cs.add_argument("--subject", default="M50", choices=SUBJECT_NAMES)
     cs.add_argument("--activation", default="relaxed", choices=STATES)
     cs.add_argument("--step", type=float, default=COSIM_STEP,
-                    help=f"communication step (s), default {COSIM_STEP:g} (see README: 2 %% agreement)")
+                    help=f"communication step (s), default {COSIM_STEP:g}; refused above the seat's measured "
+                         "limit (" + ", ".join(f"{k} {v * 1e3:g} ms" for k, v in MAX_COSIM_STEP.items()) + ")")
     cs.add_argument("--duration", type=float, default=None, help="run length (s); default the pulse plus 150 ms")
     cs.add_argument("--fmu-dir", default=None,
                     help="folder written by lumbar-fmu build (default: build into a temporary folder)")
