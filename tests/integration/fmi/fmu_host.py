@@ -76,6 +76,15 @@ class Host:
             self.fmu.freeInstance()
 
 
+def status(call) -> int:
+    """The FMI status of ``call()``: 0 (fmi2OK), or the status of the fmpy exception it raised."""
+    try:
+        call()
+        return 0
+    except Exception as e:
+        return e.status
+
+
 def in_subprocess(code: str, fmu, header: str = "") -> dict:
     """Run ``code`` (FMU_PATH replaced by ``fmu``) in a fresh Python: a crash cannot take the test
     session down. Returns the last JSON line it prints."""
@@ -93,5 +102,5 @@ def json_line(stdout: str) -> dict:
 
 HEADER = """
 import json, math
-from fmu_host import Host
+from fmu_host import Host, status
 """

@@ -184,12 +184,6 @@ OK, DISCARD, FATAL = 0, 2, 4
 
 def test_bad_input_is_discarded_and_the_host_survives(lumbar_fmu_path):
     r = in_subprocess("""
-    def status(call):
-        try:
-            call()
-            return 0
-        except Exception as e:
-            return e.status
     h = Host(FMU_PATH, "nan")
     h.step(1e-3)
     h.set("seat.az", math.nan)
@@ -287,12 +281,6 @@ def test_bad_parameters_and_call_order(lumbar_fmu_path):
     # exitInitializationMode with fmi2Fatal and its reason; the host terminates and frees it and
     # goes on with other instances. Refused calls that can be ignored are logged and ignored.
     r = in_subprocess("""
-    def status(call):
-        try:
-            call()
-            return 0
-        except Exception as e:
-            return e.status
     out = {}
     h = Host(FMU_PATH, "bad", init=False)
     out["early_step"] = status(lambda: h.step(1e-3))
