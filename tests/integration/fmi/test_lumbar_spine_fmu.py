@@ -414,7 +414,7 @@ def test_ecospy_in_process(lumbar_fmu_path):
 
 
 @pytest.mark.skipif(_ecos_available() is not None, reason="ecospy cannot load (install libtbb12)")
-def test_ecospy_proxyfmu_out_of_process(lumbar_fmu_path):
+def test_ecospy_proxyfmu_out_of_process(lumbar_fmu_path, tmp_path):
     from lumbar_fmu.fmi.hosts import proxyfmu_environment
 
     env = proxyfmu_environment()
@@ -433,7 +433,9 @@ def test_ecospy_proxyfmu_out_of_process(lumbar_fmu_path):
     sim.terminate()
     print(json.dumps(out))
     """).replace("FMU_PATH", repr(str(lumbar_fmu_path)))
-    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, env=env)
+    # proxyfmu writes logs/<instance>.txt into its working directory: not into the checkout
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, env=env,
+                       cwd=tmp_path)
     assert p.returncode == 0, p.stderr[-3000:]
     r = json_line(p.stdout)
     h = Host(lumbar_fmu_path, "ref")
