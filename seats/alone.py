@@ -17,6 +17,7 @@ from numba import njit
 
 from .elements import (
     ST_E, ST_P, ST_S, ST_V, bottomed, element_force, pan_drift, pan_kick, static_displacement,
+    stiffest,
 )
 from .parameters import (
     GRAVITY_MAX, RIGID, SP_KIND, SP_MASS, STANDARD_GRAVITY, check_kind, check_range,
@@ -65,6 +66,29 @@ def fill_outputs(sp: np.ndarray, y: np.ndarray, f_el: float, floor_az: float, ou
     out[O_FLOOR_V] = y[Y_VF]
 
 
+@njit(cache=True, inline="always")
+def _step(y: np.ndarray, out: np.ndarray, sp: np.ndarray, dt: float, a0f: float, a1f: float, f1: float,
+          payload: float, g: float) -> bool:
+    """One velocity-Verlet step of the pan and the floor; False when the state is not finite."""
+    h = 0.5 * dt
+    y[Y_ZF] += dt * (y[Y_VF] + h * a0f)
+    y[Y_VF] += h * (a0f + a1f)
+    vh = pan_drift(sp, y[:4], y[Y_A], dt)
+    a_rel, f_el = relative_acceleration(sp, y[Y_S], y[Y_V], y[Y_P], a1f, f1, payload, g)
+    pan_kick(y[:4], vh, a_rel, dt)
+    y[Y_A] = a_rel
+    fill_outputs(sp, y, f_el, a1f, out)
+    return math.isfinite(y[Y_S]) and math.isfinite(y[Y_V])
+
+
+@njit(cache=True)
+def _start(y: np.ndarray, out: np.ndarray, sp: np.ndarray, a0f: float, f0: float, payload: float,
+           g: float) -> None:
+    a_rel, f_el = relative_acceleration(sp, y[Y_S], y[Y_V], y[Y_P], a0f, f0, payload, g)
+    y[Y_A] = a_rel
+    fill_outputs(sp, y, f_el, a0f, out)
+
+
 @njit(cache=True, error_model="numpy")
 def advance(y: np.ndarray, out: np.ndarray, sp: np.ndarray, dt: float, n: int, floor_az: np.ndarray,
             occ_fz: np.ndarray, payload: float, g: float, rec: np.ndarray) -> int:
@@ -73,39 +97,40 @@ def advance(y: np.ndarray, out: np.ndarray, sp: np.ndarray, dt: float, n: int, f
     ``floor_az`` (n+1,) floor acceleration at the step times, or (1,) held; ``occ_fz`` likewise
     (N, down). Rows of ``rec`` (n+1 or 0 rows) receive ``out`` at each step time. Returns 0 or the
     1-based step at which the state stopped being finite."""
-    h = 0.5 * dt
     held_a = floor_az.shape[0] == 1
     held_f = occ_fz.shape[0] == 1
     record = rec.shape[0] > 0
-    st = y[:4]
-    a0f = floor_az[0]
-    a_rel, f_el = relative_acceleration(sp, y[Y_S], y[Y_V], y[Y_P], a0f, occ_fz[0], payload, g)
-    y[Y_A] = a_rel
-    fill_outputs(sp, y, f_el, a0f, out)
+    _start(y, out, sp, floor_az[0], occ_fz[0], payload, g)
     if record:
         rec[0, :] = out
+    a0f = floor_az[0]
     for k in range(n):
         a1f = floor_az[0] if held_a else floor_az[k + 1]
         f1 = occ_fz[0] if held_f else occ_fz[k + 1]
-        y[Y_ZF] += dt * (y[Y_VF] + h * a0f)
-        y[Y_VF] += h * (a0f + a1f)
-        vh = pan_drift(sp, st, y[Y_A], dt)
-        a_rel, f_el = relative_acceleration(sp, y[Y_S], y[Y_V], y[Y_P], a1f, f1, payload, g)
-        pan_kick(st, vh, a_rel, dt)
-        y[Y_A] = a_rel
+        ok = _step(y, out, sp, dt, a0f, a1f, f1, payload, g)
         a0f = a1f
-        fill_outputs(sp, y, f_el, a1f, out)
         if record:
             rec[k + 1, :] = out
-        if not (math.isfinite(y[Y_S]) and math.isfinite(y[Y_V])):
+        if not ok:
             return k + 1
     return 0
 
 
+@njit(cache=True, error_model="numpy")
+def advance_ramp(y: np.ndarray, out: np.ndarray, sp: np.ndarray, dt: float, n: int, floor_az: float,
+                 f0: float, rate: float, payload: float, g: float) -> int:
+    """``advance`` over one communication step: the floor acceleration held, the occupant force
+    ramped from ``f0`` (N) at ``rate`` (N/s; 0: held). The seat FMUs' step (both backends)."""
+    _start(y, out, sp, floor_az, f0, payload, g)
+    for k in range(n):
+        if not _step(y, out, sp, dt, floor_az, floor_az, f0 + rate * ((k + 1) * dt), payload, g):
+            return k + 1
+    return 0
+
+
+@njit(cache=True)
 def critical_dt(sp: np.ndarray, payload: float = 0.0) -> float:
     """An internal step safe for the seat's stiffest state (s): 0.2 / omega_max."""
-    from .elements import stiffest
-
     m = sp[SP_MASS] + payload
     k = stiffest(sp)
     if k <= 0.0:
@@ -134,8 +159,6 @@ class SeatAlone:
         load = self.preload + (self.sp[SP_MASS] + self.payload) * self.g
         self.s0 = static_displacement(self.sp, load)
         self._no_rec = np.zeros((0, NO))
-        self._hold_a = np.zeros(1)
-        self._hold_f = np.zeros(1)
         self.y = np.zeros(NY)
         self.out = np.zeros(NO)
         self.reset()
@@ -152,14 +175,8 @@ class SeatAlone:
         """One communication step of ``h`` s with the floor acceleration held and the occupant force
         held (``fz_rate`` = 0) or ramped at ``fz_rate`` (N/s) from ``occ_fz``."""
         n = max(1, math.ceil(h / self.dt - 1e-9))
-        self._hold_a[0] = floor_az
-        if fz_rate == 0.0:
-            self._hold_f[0] = occ_fz
-            f = self._hold_f
-        else:
-            f = occ_fz + fz_rate * np.linspace(0.0, h, n + 1)
-        status = advance(self.y, self.out, self.sp, h / n, n, self._hold_a, f, self.payload, self.g,
-                         self._no_rec)
+        status = advance_ramp(self.y, self.out, self.sp, h / n, n, floor_az, occ_fz, fz_rate, self.payload,
+                              self.g)
         self.t += h
         return int(status)
 

@@ -11,6 +11,8 @@ coupled solve (``lumbar_fmu.kernels.integrator``) both step the pan with them.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -117,20 +119,38 @@ def bottomed(sp: np.ndarray, s: float) -> float:
     return 0.0
 
 
-def static_displacement(sp: np.ndarray, load: float) -> float:
-    """Pan displacement (m) at which the element carries ``load`` (N, down) at rest."""
-    from scipy.optimize import brentq
-
+@njit(cache=True)
+def static_displacement_of(sp: np.ndarray, load: float) -> float:
+    """Pan displacement (m) at which the element carries ``load`` (N, down) at rest, by bisection
+    on -1 m .. 0 to below 1e-15 m; NaN when the stroking seat's limit load is below the load (it
+    would stroke at rest)."""
     kind = int(sp[SP_KIND])
     if kind == 0 or load == 0.0:
         return 0.0
     if kind == STROKING and load >= sp[SP_LIMIT]:
+        return math.nan
+    lo, hi = -1.0, 0.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
+        if element_force(sp, mid, 0.0, 0.0) - load > 0.0:
+            lo = mid  # the element pushes more than the load: the pan sits higher
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def static_displacement(sp: np.ndarray, load: float) -> float:
+    """Pan displacement (m) at which the element carries ``load`` (N, down) at rest."""
+    s = static_displacement_of(sp, float(load))
+    if math.isnan(s):
         raise ValueError(f"the stroking seat's limit load {sp[SP_LIMIT]:.0f} N is below the static load "
                          f"{load:.0f} N: it would stroke at rest")
-    lo = -1.0
-    return float(brentq(lambda s: element_force(sp, s, 0.0, 0.0) - load, lo, 0.0, xtol=1e-14))
+    return float(s)
 
 
+@njit(cache=True)
 def stiffest(sp: np.ndarray) -> float:
     """Largest tangent stiffness the element reaches (N/m): bounds the stable internal step."""
     kind = int(sp[SP_KIND])

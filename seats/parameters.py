@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from importlib import resources
 
 import numpy as np
+from numba import njit
 
 #: Standard gravity (m/s^2), CGPM 1901; the one home of the value (lumbar_fmu's constants take it).
 STANDARD_GRAVITY = 9.80665
@@ -131,37 +132,66 @@ def values(kind: str, design_mass: float | None = None, **overrides) -> dict[str
     return {name: out[name] for name in params}
 
 
+def _positions(kind: str, names: tuple[str, ...]) -> tuple[int, ...]:
+    order = [p.name for p in PARAMETERS[kind]]
+    return tuple(order.index(n) for n in names)
+
+
+# positions of each seat's parameters in its value vector (the CSV's order): Numba constants
+(CU_PAN_MASS, CU_THICKNESS, CU_AREA, CU_MODULUS, CU_EPSD, CU_NEXP, CU_EPSB, CU_KB, CU_DAMPING) = _positions(
+    "cushion", ("pan_mass", "thickness", "area", "modulus", "densification_strain",
+                "densification_exponent", "bottom_strain", "bottom_stiffness", "damping"))
+(STK_PAN_MASS, STK_LIMIT_G, STK_EFFECTIVE_MASS, STK_STROKE, STK_K, STK_STOP_K, STK_STOP_C) = _positions(
+    "stroking", ("pan_mass", "limit_load_g", "effective_mass", "stroke", "ea_stiffness",
+                 "end_stop_stiffness", "end_stop_damping"))
+(SU_PAN_MASS, SU_FREQUENCY, SU_ZETA, SU_SPRUNG_MASS, SU_TRAVEL, SU_STOP_K, SU_STOP_C) = _positions(
+    "suspension", ("pan_mass", "natural_frequency", "damping_ratio", "sprung_mass", "travel",
+                   "end_stop_stiffness", "end_stop_damping"))
+(RI_PAN_MASS,) = _positions("rigid", ("pan_mass",))
+
+
+@njit(cache=True)
+def seat_array(kind: int, v: np.ndarray, sp: np.ndarray) -> None:
+    """The flat parameter array ``sp`` (NSP,) of seat ``kind`` (RIGID ... SUSPENSION) from its
+    parameter values ``v`` in the order of ``PARAMETERS[kind]`` (SI units)."""
+    sp[:] = 0.0
+    sp[SP_KIND] = kind
+    if kind == CUSHION:
+        sp[SP_MASS] = v[CU_PAN_MASS]
+        sp[SP_THICK] = v[CU_THICKNESS]
+        sp[SP_AREA] = v[CU_AREA]
+        sp[SP_E] = v[CU_MODULUS]
+        sp[SP_EPSD] = v[CU_EPSD]
+        sp[SP_NEXP] = v[CU_NEXP]
+        sp[SP_EPSB] = v[CU_EPSB]
+        sp[SP_KB] = v[CU_KB]
+        sp[SP_C] = v[CU_DAMPING]
+    elif kind == STROKING:
+        sp[SP_MASS] = v[STK_PAN_MASS]
+        sp[SP_K] = v[STK_K]
+        sp[SP_LIMIT] = v[STK_LIMIT_G] * STANDARD_GRAVITY * v[STK_EFFECTIVE_MASS]
+        sp[SP_STROKE] = v[STK_STROKE]
+        sp[SP_STOP_K] = v[STK_STOP_K]
+        sp[SP_STOP_C] = v[STK_STOP_C]
+    elif kind == SUSPENSION:
+        sp[SP_MASS] = v[SU_PAN_MASS]
+        m = v[SU_SPRUNG_MASS]
+        w = 2.0 * math.pi * v[SU_FREQUENCY]
+        sp[SP_K] = m * w * w
+        sp[SP_C] = 2.0 * v[SU_ZETA] * m * w
+        static = m * STANDARD_GRAVITY / sp[SP_K]
+        # stops half the travel above and below the static position (s = -static at rest)
+        sp[SP_LOWER] = -static - 0.5 * v[SU_TRAVEL]
+        sp[SP_UPPER] = -static + 0.5 * v[SU_TRAVEL]
+        sp[SP_STOP_K] = v[SU_STOP_K]
+        sp[SP_STOP_C] = v[SU_STOP_C]
+    else:
+        sp[SP_MASS] = v[RI_PAN_MASS]
+
+
 def seat_parameters(kind: str, design_mass: float | None = None, **overrides) -> np.ndarray:
     """(NSP,) flat parameter array of seat ``kind`` (SI units); ``design_mass`` as for ``values``."""
     kind = check_kind(kind)
-    v = values(kind, design_mass, **overrides)
     sp = np.zeros(NSP)
-    sp[SP_KIND] = KINDS.index(kind)
-    sp[SP_MASS] = v["pan_mass"]
-    if kind == "cushion":
-        sp[SP_THICK] = v["thickness"]
-        sp[SP_AREA] = v["area"]
-        sp[SP_E] = v["modulus"]
-        sp[SP_EPSD] = v["densification_strain"]
-        sp[SP_NEXP] = v["densification_exponent"]
-        sp[SP_EPSB] = v["bottom_strain"]
-        sp[SP_KB] = v["bottom_stiffness"]
-        sp[SP_C] = v["damping"]
-    elif kind == "stroking":
-        sp[SP_K] = v["ea_stiffness"]
-        sp[SP_LIMIT] = v["limit_load_g"] * STANDARD_GRAVITY * v["effective_mass"]
-        sp[SP_STROKE] = v["stroke"]
-        sp[SP_STOP_K] = v["end_stop_stiffness"]
-        sp[SP_STOP_C] = v["end_stop_damping"]
-    elif kind == "suspension":
-        m = v["sprung_mass"]
-        w = 2.0 * math.pi * v["natural_frequency"]
-        sp[SP_K] = m * w * w
-        sp[SP_C] = 2.0 * v["damping_ratio"] * m * w
-        static = m * STANDARD_GRAVITY / sp[SP_K]
-        # stops half the travel above and below the static position (s = -static at rest)
-        sp[SP_LOWER] = -static - 0.5 * v["travel"]
-        sp[SP_UPPER] = -static + 0.5 * v["travel"]
-        sp[SP_STOP_K] = v["end_stop_stiffness"]
-        sp[SP_STOP_C] = v["end_stop_damping"]
+    seat_array(KINDS.index(kind), np.array(list(values(kind, design_mass, **overrides).values())), sp)
     return sp

@@ -32,8 +32,8 @@ from seats.elements import pan_drift, pan_kick
 from ..parameters.constants import MUSCLE_UPDATE_EVERY
 from .dynamics import evaluate
 from .layout import (
-    DRV_VX, DRV_VZ, DRV_X, DRV_Z, IACT, IDRI, IDRV, IMC, IQ, ISEAT, ISTEP, ITIS, ITIS_L, IV,
-    J_T12L1, MODE_POTTED, MP_TAU_ACT, MP_TAU_DEACT, MP_U, NG, NJ, NMC, NOUT, NPRONY, NQ, NSEAT,
+    DRV_VX, DRV_VZ, DRV_X, DRV_Z, IACT, IDRI, IDRV, IMC, IQ, ISEAT, ISTEP, ITIS, ITIS_L, IV, IXS,
+    J_T12L1, NSTATE, MODE_POTTED, MP_TAU_ACT, MP_TAU_DEACT, MP_U, NG, NJ, NMC, NOUT, NPRONY, NQ, NSEAT,
     NWORK, OPT_MAX_ACCELERATION, OPT_MAX_DEFORMATION, OPT_MIN_IAP, OPT_MODE, OPT_SACRUM_Z0,
     OUT_BOTTOM, OUT_COMPRESSION, OUT_DRI_X, OUT_ENERGY, OUT_FX,
     OUT_FZ, OUT_IAP, OUT_MY, OUT_PAN_AZ, OUT_PELVIS_AZ, OUT_SEAT_ACC, OUT_SEAT_FEL, OUT_TORSO_AZ,
@@ -41,7 +41,7 @@ from .layout import (
     TR_MAX_MY, TR_MIN_FX, TR_MIN_FZ, TR_MIN_IAP, TR_MIN_MY, TR_PEAK_FX, TR_PEAK_FZ, TR_PEAK_IAP,
     TR_PEAK_MY, TR_PELVIS_AZ, TR_SEAT_FEL, TR_T_FX, TR_T_FZ, TR_T_MY, TR_T_TORSO, TR_TORSO_AZ,
 )
-from .tissue import prony_factors, update_tissue
+from .tissue import column_length, prony_factors, update_tissue
 
 
 @njit(cache=True, inline="always")
@@ -113,6 +113,89 @@ def out_of_range(out: np.ndarray, opt: np.ndarray, full: bool) -> bool:
     return not (ok and (not full or out[OUT_IAP] >= opt[OPT_MIN_IAP]))
 
 
+#: why a state left the valid range (``range_reason``); the messages are ``solve.simulation``'s
+RANGE_NOT_FINITE_JOINT, RANGE_COMPRESSION, RANGE_DISTRACTION, RANGE_IAP, RANGE_TORSO_AZ, \
+    RANGE_PELVIS_AZ, RANGE_NOT_FINITE, RANGE_UNKNOWN = range(1, 9)
+
+
+@njit(cache=True)
+def range_reason(out: np.ndarray, q: np.ndarray, opt: np.ndarray, full: bool) -> tuple[int, int, float]:
+    """Why the state at ``out`` and ``q`` fails ``out_of_range``: (RANGE_* code, joint, value), the
+    checks in the same order."""
+    lim = opt[OPT_MAX_DEFORMATION]
+    for j in range(NJ):
+        c = out[OUT_COMPRESSION + j]
+        if not (math.isfinite(c) and math.isfinite(out[OUT_FZ + j]) and math.isfinite(out[OUT_FX + j])
+                and math.isfinite(out[OUT_MY + j])):
+            return RANGE_NOT_FINITE_JOINT, j, c
+        if c > lim:
+            return RANGE_COMPRESSION, j, c
+        if c < -lim:
+            return RANGE_DISTRACTION, j, c
+    if full and not out[OUT_IAP] >= opt[OPT_MIN_IAP]:
+        return RANGE_IAP, -1, out[OUT_IAP]
+    a = opt[OPT_MAX_ACCELERATION]
+    if not abs(out[OUT_TORSO_AZ]) <= a:
+        return RANGE_TORSO_AZ, -1, out[OUT_TORSO_AZ]
+    if not abs(out[OUT_PELVIS_AZ]) <= a:
+        return RANGE_PELVIS_AZ, -1, out[OUT_PELVIS_AZ]
+    for i in range(q.shape[0]):
+        if not math.isfinite(q[i]):
+            return RANGE_NOT_FINITE, -1, q[i]
+    return RANGE_UNKNOWN, -1, 0.0
+
+
+@njit(cache=True)
+def rest_extras(xs: np.ndarray, targets: np.ndarray, q: np.ndarray, tissue: np.ndarray | None,
+                seat_state: np.ndarray) -> None:
+    """The extra states (layout IXS...) at rest into ``xs``: activations at their ``targets``,
+    Prony branches relaxed, the tissue columns' lengths at ``q``, the seat at ``seat_state``."""
+    xs[:] = 0.0
+    for i in range(NSEAT):
+        xs[ISEAT - IXS + i] = seat_state[i]
+    for g in range(NG):
+        xs[IACT - IXS + g] = targets[g]
+    if tissue is not None:
+        for k in range(tissue.shape[0]):
+            xs[ITIS_L - IXS + k] = column_length(q, tissue, k)
+
+
+@njit(cache=True)
+def start_state(y: np.ndarray, track: np.ndarray, acc: np.ndarray, out: np.ndarray, q: np.ndarray,
+                targets: np.ndarray, seat_state: np.ndarray, mass: np.ndarray, imass: np.ndarray,
+                jg: np.ndarray, jl: np.ndarray, ties: np.ndarray, cps: np.ndarray, opt: np.ndarray,
+                strands: np.ndarray | None, mus: np.ndarray | None, tissue: np.ndarray | None,
+                iap: np.ndarray | None, seat: np.ndarray | None, work: np.ndarray) -> None:
+    """The integrator's state at rest at positions ``q`` (t = 0): zero velocities, the extra states
+    of ``rest_extras``, accelerations and outputs primed, running peaks at their static values.
+    ``work``: NSTATE - IXS + NWORK floats."""
+    y[:] = 0.0
+    for i in range(NQ):
+        y[IQ + i] = q[i]
+    xs = work[:NSTATE - IXS]
+    rest_extras(xs, targets, q, tissue, seat_state)
+    for i in range(ISEAT - IXS):
+        y[IXS + i] = xs[i]
+    for i in range(NSEAT):
+        y[ISEAT + i] = seat_state[i]
+    acc[:] = 0.0
+    out[:] = 0.0
+    prime_with(y, acc, out, 0.0, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat,
+               work[NSTATE - IXS:NSTATE - IXS + NWORK])
+    track[:] = 0.0
+    for j in range(NJ):
+        track[TR_PEAK_FZ + j] = -math.inf
+        track[TR_MAX_COMPRESSION + j] = -math.inf
+        track[TR_MIN_FZ + j] = math.inf
+        track[TR_MAX_FX + j] = -math.inf
+        track[TR_MIN_FX + j] = math.inf
+        track[TR_MAX_MY + j] = -math.inf
+        track[TR_MIN_MY + j] = math.inf
+    track[TR_PEAK_IAP] = -math.inf
+    track[TR_MIN_IAP] = math.inf
+    track_update(track, out, 0.0, 0.0, 0.0)
+
+
 @njit(cache=True)
 def max_compression(track: np.ndarray) -> float:
     """Largest compression (m) any joint has reached (for the FMU's validity check)."""
@@ -164,12 +247,27 @@ def prime(y: np.ndarray, acc: np.ndarray, out: np.ndarray, a_z: float, mass: np.
           opt: np.ndarray, strands: np.ndarray | None, mus: np.ndarray | None,
           tissue: np.ndarray | None, iap: np.ndarray | None, seat: np.ndarray | None) -> None:
     """Fill ``acc`` and ``out`` at the state ``y``; call once before the first ``advance``."""
+    prime_with(y, acc, out, a_z, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat,
+               np.empty(NWORK))
+
+
+@njit(cache=True)
+def prime_with(y: np.ndarray, acc: np.ndarray, out: np.ndarray, a_z: float, mass: np.ndarray,
+               imass: np.ndarray, jg: np.ndarray, jl: np.ndarray, ties: np.ndarray, cps: np.ndarray,
+               opt: np.ndarray, strands: np.ndarray | None, mus: np.ndarray | None,
+               tissue: np.ndarray | None, iap: np.ndarray | None, seat: np.ndarray | None,
+               work: np.ndarray) -> None:
+    """``prime`` with the force kernel's work array (NWORK floats) given."""
     place_driven(y, opt)
     evaluate(y[IQ:IQ + NQ], y[IV:IV + NQ], y[IDRV:IDRV + 4], a_z, y[IACT:IACT + NG],
              y[ITIS:ITIS + 2 * NPRONY], y[IMC:IMC + NMC], True, y[ISEAT:ISEAT + NSEAT], mass, imass,
-             jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, acc, out, np.empty(NWORK))
+             jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, acc, out, work)
     y[ISTEP] = 0.0
     out[OUT_DRI_X] = y[IDRI]
+
+
+#: scratch floats ``advance_with`` needs (velocity estimate, force-kernel work, Prony factors)
+NSCRATCH = NQ + NWORK + 4 * NPRONY
 
 
 @njit(cache=True, error_model="numpy")
@@ -191,6 +289,18 @@ def advance(y: np.ndarray, track: np.ndarray, acc: np.ndarray, out: np.ndarray, 
     ``seat``: None (the driver is the seat pan) or a seat's parameters (the driver is the floor and
     the pan is integrated here with the occupant: the monolithic coupled solve).
     """
+    return advance_with(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, opt, strands,
+                        mus, tissue, iap, seat, dri_w, dri_z, rec, rec_stride, np.empty(NSCRATCH))
+
+
+@njit(cache=True, error_model="numpy")
+def advance_with(y: np.ndarray, track: np.ndarray, acc: np.ndarray, out: np.ndarray, t0: float,
+                 dt: float, n: int, ain: np.ndarray, mass: np.ndarray, imass: np.ndarray,
+                 jg: np.ndarray, jl: np.ndarray, ties: np.ndarray, cps: np.ndarray, opt: np.ndarray,
+                 strands: np.ndarray | None, mus: np.ndarray | None, tissue: np.ndarray | None,
+                 iap: np.ndarray | None, seat: np.ndarray | None, dri_w: float, dri_z: float,
+                 rec: np.ndarray, rec_stride: int, scratch: np.ndarray) -> int:
+    """``advance`` with its scratch (NSCRATCH floats) given: no allocation (the native FMUs' entry)."""
     two_zw = 2.0 * dri_z * dri_w
     w2 = dri_w * dri_w
     h = 0.5 * dt
@@ -204,11 +314,13 @@ def advance(y: np.ndarray, track: np.ndarray, acc: np.ndarray, out: np.ndarray, 
     lengths = y[ITIS_L:ITIS_L + 2]
     mcache = y[IMC:IMC + NMC]
     seat_state = y[ISEAT:ISEAT + NSEAT]
-    vp = v.copy()
-    work = np.empty(NWORK)
+    vp = scratch[:NQ]
+    work = scratch[NQ:NQ + NWORK]
+    decay = scratch[NQ + NWORK:NQ + NWORK + 2 * NPRONY]
+    gain = scratch[NQ + NWORK + 2 * NPRONY:NSCRATCH]
+    decay[:] = 0.0
+    gain[:] = 0.0
     held = ain.shape[0] == 1
-    decay = np.zeros(2 * NPRONY)
-    gain = np.zeros(2 * NPRONY)
     e_act = 0.0
     e_deact = 0.0
     if strands is not None:

@@ -15,7 +15,6 @@ for stability (positive-definite tangent stiffness, geometric stiffness of gravi
 """
 from __future__ import annotations
 
-from collections.abc import Callable
 import dataclasses
 
 import numpy as np
@@ -26,26 +25,10 @@ from seats.parameters import SP_MASS
 from ..errors import EquilibriumError
 from ..kernels.layout import CP_KN, IP_AREA, IP_ON, IP_PREF, IP_VREF, JL_PHI0, NG, NJ, OPT_G, SACRUM
 from ..model.assembly import Model
-from .tangent import kernel_arrays, residual_and_jacobian, rest_states, stiffness_matrix
+from .newton import newton_into
+from .tangent import jacobian_scratch, kernel_arrays, rest_states, stiffness_matrix
 
 __all__ = ["EquilibriumError", "rest_states", "static_equilibrium"]
-
-
-def _newton(iterate: Callable, x: np.ndarray, lim: np.ndarray, tol: float, max_iter: int) -> tuple:
-    """Newton's method; ``iterate(x)`` returns the residual and its Jacobian. Steps are scaled
-    down to at most ``lim`` per unknown. Returns the solution and the Jacobian there."""
-    res = np.inf
-    for _ in range(max_iter):
-        f, jac = iterate(x)
-        res = float(np.max(np.abs(f)))
-        if res < tol:
-            return x, jac
-        dx = -np.linalg.solve(jac, f)
-        ratio = float(np.max(np.abs(dx) / lim))
-        if ratio > 1.0:
-            dx /= ratio
-        x = x + dx
-    raise EquilibriumError(f"static equilibrium did not converge: residual {res:.3g} N")
 
 
 def static_equilibrium(model: Model, hold_posture: bool | None = None, tol: float = 1e-8,
@@ -121,9 +104,15 @@ def _solve(model: Model, hold_posture: bool, tol: float, max_iter: int,
                           np.full(1 if free_vref else 0, 5.0)])
     hstep = np.concatenate([np.full(n_q, 1e-9), np.full(n_h, 1e-9), np.full(1 if free_vref else 0, 1e-6)])
     xs = rest_states(model, q0)
-    args = (q0, solve.astype(np.int64), n_h, free_vref, False, p_target, float(model.iap[IP_VREF]),
+    args = (q0, solve.astype(np.int64), n_h, free_vref, p_target, float(model.iap[IP_VREF]),
             v_scale, xs, model.seat_state(), free.astype(np.int64)) + kernel_arrays(model)
-    x, _ = _newton(lambda x: residual_and_jacobian(x, hstep, *args), x0, lim, tol, max_iter)
+    x = x0.copy()
+    m = len(free) + (1 if free_vref else 0)
+    res = newton_into(x, lim, tol, max_iter, hstep, *args, np.zeros(m), np.zeros((m, len(x))),
+                      model.jl.copy(), model.iap.copy(), np.zeros(jacobian_scratch(len(x), m)),
+                      np.zeros(len(x)))
+    if not res < tol:
+        raise EquilibriumError(f"static equilibrium did not converge: residual {res:.3g} N")
     q, jl, iap = unpack(x)
     solved = dataclasses.replace(model, jl=jl, iap=iap)
     if len(free):

@@ -11,18 +11,54 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..kernels.integrator import advance, copy_state, max_compression, prime, track_update
+from ..kernels.integrator import (
+    RANGE_COMPRESSION, RANGE_DISTRACTION, RANGE_IAP, RANGE_NOT_FINITE, RANGE_NOT_FINITE_JOINT,
+    RANGE_PELVIS_AZ, RANGE_TORSO_AZ, RANGE_UNKNOWN, advance, copy_state, max_compression,
+    range_reason, start_state,
+)
 from ..kernels.layout import (
-    IQ, ISEAT, IV, IXS, NJ, NOUT, NQ, NSEAT, NSTATE, NTRACK, OPT_ACCEL_INPUT, OPT_G, OUT_COMPRESSION,
-    OUT_FX, OUT_FZ, OUT_IAP, OUT_MY, OUT_PELVIS_AZ, OUT_TORSO_AZ, TR_MAX_COMPRESSION, TR_MAX_FX,
-    TR_MAX_MY, TR_MIN_FX, TR_MIN_FZ, TR_MIN_IAP, TR_MIN_MY, TR_PEAK_FZ, TR_PEAK_IAP,
+    IQ, IXS, NOUT, NQ, NSTATE, NTRACK, NWORK, OPT_ACCEL_INPUT, OPT_G,
 )
 from ..errors import ModelRangeError
 from ..model.assembly import Model
 from ..parameters.anatomy import JOINT_NAMES
 from ..parameters import constants as C
-from .equilibrium import rest_states, static_equilibrium
+from .equilibrium import static_equilibrium
 from .timestep import check_step, default_step
+
+
+#: the message of each reason a state leaves the valid range (``kernels.integrator.range_reason``),
+#: printf formats of (time s, internal step, joint name, value): the native FMUs print the same
+_TAIL = ": the input is beyond what the model describes"
+RANGE_MESSAGES = {
+    RANGE_NOT_FINITE_JOINT: "at t = %.6g s (internal step %d) the state stopped being finite at joint %s" + _TAIL,
+    RANGE_COMPRESSION: "at t = %.6g s (internal step %d) joint %s compressed %.1f mm, past the disc height "
+                       f"of {C.JOINT_DEFORMATION_LIMIT * 1e3:g} mm (the endplates would meet; the spine has "
+                       "long fractured)" + _TAIL,
+    RANGE_DISTRACTION: "at t = %.6g s (internal step %d) joint %s pulled apart %.1f mm, past the "
+                       f"{C.JOINT_DEFORMATION_LIMIT * 1e3:g} mm the disc and ligaments hold" + _TAIL,
+    RANGE_IAP: "at t = %.6g s (internal step %d) the intra-abdominal pressure fell to %.4g Pa, below "
+               f"vacuum ({C.IAP_MIN:g} Pa gauge)" + _TAIL,
+    RANGE_TORSO_AZ: "at t = %.6g s (internal step %d) the torso accelerated at %.4g m/s2, beyond the "
+                    f"{C.BODY_ACCELERATION_LIMIT:.4g} m/s2 (5000 g) any input explains" + _TAIL,
+    RANGE_PELVIS_AZ: "at t = %.6g s (internal step %d) the pelvis accelerated at %.4g m/s2, beyond the "
+                     f"{C.BODY_ACCELERATION_LIMIT:.4g} m/s2 (5000 g) any input explains" + _TAIL,
+    RANGE_NOT_FINITE: "at t = %.6g s (internal step %d) the state stopped being finite" + _TAIL,
+    RANGE_UNKNOWN: "at t = %.6g s (internal step %d) the state left the valid range" + _TAIL,
+}
+
+
+def range_message(code: int, joint: int, value: float, t: float, step: int) -> str:
+    """The text of a range error (``RANGE_MESSAGES``): compressions and distractions in mm."""
+    fmt = RANGE_MESSAGES.get(code, RANGE_MESSAGES[RANGE_UNKNOWN])
+    args: list = [t, step]
+    if "%s" in fmt:
+        args.append(JOINT_NAMES[joint])
+    if code in (RANGE_COMPRESSION, RANGE_DISTRACTION):
+        args.append(abs(value) * 1e3)
+    elif code in (RANGE_IAP, RANGE_TORSO_AZ, RANGE_PELVIS_AZ):
+        args.append(value)
+    return fmt % tuple(args)
 
 
 @dataclass
@@ -82,23 +118,9 @@ class Simulation:
     # -- state -------------------------------------------------------------------------------
     def reset(self) -> None:
         """Back to t = 0 at static equilibrium, running peaks at their static values."""
-        y = np.zeros(NSTATE)
-        y[IQ:IQ + NQ] = self.q_static
-        y[IV:IV + NQ] = 0.0
-        y[IXS:ISEAT] = rest_states(self.model, self.q_static)[:ISEAT - IXS]
-        y[ISEAT:ISEAT + NSEAT] = self.model.seat_state()
-        acc = np.zeros(NQ)
-        out = np.zeros(NOUT)
-        prime(y, acc, out, 0.0, *self.model.arrays)
-        track = np.zeros(NTRACK)
-        track[TR_PEAK_FZ:TR_PEAK_FZ + NJ] = -np.inf
-        track[TR_MAX_COMPRESSION:TR_MAX_COMPRESSION + NJ] = -np.inf
-        track[TR_PEAK_IAP] = -np.inf
-        track[TR_MIN_IAP] = np.inf
-        for lo, hi in ((TR_MIN_FZ, np.inf), (TR_MAX_FX, -np.inf), (TR_MIN_FX, np.inf),
-                       (TR_MAX_MY, -np.inf), (TR_MIN_MY, np.inf)):
-            track[lo:lo + NJ] = hi
-        track_update(track, out, 0.0, 0.0, 0.0)
+        y, track, acc, out = np.zeros(NSTATE), np.zeros(NTRACK), np.zeros(NQ), np.zeros(NOUT)
+        start_state(y, track, acc, out, self.q_static, self.model.targets, self.model.seat_state(),
+                    *self.model.arrays, np.zeros(NSTATE - IXS + NWORK))
         fresh = CoreState(0.0, y, track, acc, out)
         if getattr(self, "state", None) is None:
             self.state = fresh
@@ -164,34 +186,10 @@ class Simulation:
 
     def range_error(self, status: int) -> ModelRangeError:
         """The error of a run that left the valid range at internal step ``status``: when, what,
-        which bound (read from the state the run stopped in; the checks of
-        ``kernels.integrator.out_of_range``, in this order)."""
-        out, q = self.state.out, self.state.y[IQ:IQ + NQ]
-        lim = C.JOINT_DEFORMATION_LIMIT
-        text = None
-        for j in range(NJ):
-            c = float(out[OUT_COMPRESSION + j])
-            if not all(np.isfinite(out[k + j]) for k in (OUT_COMPRESSION, OUT_FZ, OUT_FX, OUT_MY)):
-                text = f"the state stopped being finite at joint {JOINT_NAMES[j]}"
-            elif c > lim:
-                text = (f"joint {JOINT_NAMES[j]} compressed {c * 1e3:.1f} mm, past the disc height of "
-                        f"{lim * 1e3:g} mm (the endplates would meet; the spine has long fractured)")
-            elif c < -lim:
-                text = (f"joint {JOINT_NAMES[j]} pulled apart {-c * 1e3:.1f} mm, past the {lim * 1e3:g} mm "
-                        "the disc and ligaments hold")
-            if text:
-                break
-        a = C.BODY_ACCELERATION_LIMIT
-        if text is None and self.model.full and not out[OUT_IAP] >= C.IAP_MIN:
-            text = f"the intra-abdominal pressure fell to {out[OUT_IAP]:.4g} Pa, below vacuum ({C.IAP_MIN:g} Pa gauge)"
-        for key, body in ((OUT_TORSO_AZ, "torso"), (OUT_PELVIS_AZ, "pelvis")):
-            if text is None and not abs(out[key]) <= a:
-                text = (f"the {body} accelerated at {out[key]:.4g} m/s2, beyond the {a:.4g} m/s2 (5000 g) any "
-                        "input explains")
-        if text is None:
-            text = "the state stopped being finite" if not np.all(np.isfinite(q)) else "the state left the valid range"
-        return ModelRangeError(f"at t = {self.state.t:.6g} s (internal step {status}) {text}: the input is beyond "
-                               "what the model describes")
+        which bound (``kernels.integrator.range_reason`` of the state the run stopped in)."""
+        code, joint, value = range_reason(self.state.out, self.state.y[IQ:IQ + NQ], self.model.opt,
+                                          self.model.full)
+        return ModelRangeError(range_message(code, joint, value, self.state.t, status))
 
     def max_compression(self) -> float:
         """Largest compression any joint has reached since t = 0 (m)."""

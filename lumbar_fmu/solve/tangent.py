@@ -16,10 +16,10 @@ from numba import njit
 
 from ..kernels.dynamics import evaluate
 from ..kernels.layout import (
-    IACT, IP_VREF, ISEAT, ITIS_L, IXS, JL_PHI0, NG, NMC, NOUT, NPRONY, NQ, NSEAT, NSTATE, NWORK,
+    IP_VREF, IXS, JL_PHI0, NG, NMC, NOUT, NPRONY, NQ, NSTATE, NWORK,
     OUT_IAP,
 )
-from ..kernels.tissue import column_length
+from ..kernels.integrator import rest_extras
 from ..model.assembly import Model
 
 
@@ -30,9 +30,10 @@ def _residual(x: np.ndarray, q0: np.ndarray, solve: np.ndarray, n_h: int, free_v
               jg: np.ndarray, jl: np.ndarray, ties: np.ndarray, cps: np.ndarray, opt: np.ndarray,
               strands: np.ndarray | None, mus: np.ndarray | None, tissue: np.ndarray | None,
               iap: np.ndarray | None, seat: np.ndarray | None, r: np.ndarray, q: np.ndarray,
-              v: np.ndarray, jl_w: np.ndarray, iap_w: np.ndarray) -> None:
+              v: np.ndarray, jl_w: np.ndarray, iap_w: np.ndarray, acc: np.ndarray, out: np.ndarray,
+              drv: np.ndarray, mc: np.ndarray, work: np.ndarray) -> None:
     """Residual at the unknowns ``x`` into ``r``: net generalized forces on the ``free`` DOF, then
-    the IAP error (Pa) when the reference volume is an unknown."""
+    the IAP error (Pa) when the reference volume is an unknown. The arrays after ``r`` are work."""
     n_q = solve.size
     q[:] = q0
     v[:] = 0.0
@@ -44,18 +45,25 @@ def _residual(x: np.ndarray, q0: np.ndarray, solve: np.ndarray, n_h: int, free_v
     jl_w[:, :] = jl
     for j in range(n_h):
         jl_w[j, JL_PHI0] = x[n_q + j]
-    acc = np.zeros(NQ)
-    out = np.zeros(NOUT)
+    acc[:] = 0.0
+    out[:] = 0.0
+    drv[:] = 0.0
+    mc[:] = 0.0
     iap_w[:] = iap
     if free_vref:
         iap_w[IP_VREF] = vref0 + x[n_q + n_h] * v_scale
-    evaluate(q, v, np.zeros(4), 0.0, xs[:NG], xs[NG:NG + 2 * NPRONY], np.zeros(NMC), True,
-             seat_state, mass, imass, jg, jl_w, ties, cps, opt, strands, mus, tissue, iap_w, seat,
-             acc, out, np.empty(NWORK))
+    evaluate(q, v, drv, 0.0, xs[:NG], xs[NG:NG + 2 * NPRONY], mc, True, seat_state, mass, imass, jg,
+             jl_w, ties, cps, opt, strands, mus, tissue, iap_w, seat, acc, out, work)
     for i in range(free.size):
         r[i] = acc[free[i]] * mass[free[i]]
     if free_vref:
         r[free.size] = out[OUT_IAP] - p_target
+
+
+#: scratch floats of ``residual_and_jacobian_into`` beyond its matrices, for ``n`` unknowns and
+#: ``m`` residuals: rp, rm (m), x (n), q, v, acc (NQ), out (NOUT), driver (4), cache (NMC), work
+def jacobian_scratch(n: int, m: int) -> int:
+    return 2 * m + n + 3 * NQ + NOUT + 4 + NMC + NWORK
 
 
 @njit(cache=True)
@@ -73,29 +81,56 @@ def residual_and_jacobian(x: np.ndarray, h: np.ndarray, q0: np.ndarray, solve: n
     n = x.size
     f = np.zeros(m)
     jac = np.zeros((m, n))
-    rp = np.zeros(m)
-    rm = np.zeros(m)
-    q = np.zeros(NQ)
-    v = np.zeros(NQ)
-    jl_w = jl.copy()
-    iap_w = iap.copy()
+    residual_and_jacobian_into(x, h, q0, solve, n_h, free_vref, velocity, p_target, vref0, v_scale, xs,
+                               seat_state, free, mass, imass, jg, jl, ties, cps, opt, strands, mus,
+                               tissue, iap, seat, f, jac, jl.copy(), iap.copy(),
+                               np.zeros(2 * m + n + 3 * NQ + NOUT + 4 + NMC + NWORK))
+    return f, jac
+
+
+@njit(cache=True)
+def residual_and_jacobian_into(x: np.ndarray, h: np.ndarray, q0: np.ndarray, solve: np.ndarray,
+                               n_h: int, free_vref: bool, velocity: bool, p_target: float,
+                               vref0: float, v_scale: float, xs: np.ndarray, seat_state: np.ndarray,
+                               free: np.ndarray, mass: np.ndarray, imass: np.ndarray, jg: np.ndarray,
+                               jl: np.ndarray, ties: np.ndarray, cps: np.ndarray, opt: np.ndarray,
+                               strands: np.ndarray | None, mus: np.ndarray | None,
+                               tissue: np.ndarray | None, iap: np.ndarray, seat: np.ndarray | None,
+                               f: np.ndarray, jac: np.ndarray, jl_w: np.ndarray, iap_w: np.ndarray,
+                               scratch: np.ndarray) -> None:
+    """``residual_and_jacobian`` into ``f`` (m,) and ``jac`` (m, n), with its work arrays given
+    (``jl_w``, ``iap_w`` shaped as ``jl``, ``iap``; ``scratch`` of ``jacobian_scratch(n, m)``):
+    no allocation."""
+    m = f.size
+    n = x.size
+    rp = scratch[:m]
+    rm = scratch[m:2 * m]
+    xw = scratch[2 * m:2 * m + n]
+    k = 2 * m + n
+    q = scratch[k:k + NQ]
+    v = scratch[k + NQ:k + 2 * NQ]
+    acc = scratch[k + 2 * NQ:k + 3 * NQ]
+    k += 3 * NQ
+    out = scratch[k:k + NOUT]
+    drv = scratch[k + NOUT:k + NOUT + 4]
+    mc = scratch[k + NOUT + 4:k + NOUT + 4 + NMC]
+    work = scratch[k + NOUT + 4 + NMC:k + NOUT + 4 + NMC + NWORK]
     _residual(x, q0, solve, n_h, free_vref, velocity, p_target, vref0, v_scale, xs, seat_state, free,
               mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, f, q, v, jl_w,
-              iap_w)
-    xw = x.copy()
+              iap_w, acc, out, drv, mc, work)
+    xw[:] = x
     for c in range(n):
         xw[c] = x[c] + h[c]
         _residual(xw, q0, solve, n_h, free_vref, velocity, p_target, vref0, v_scale, xs, seat_state,
                   free, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, rp, q,
-                  v, jl_w, iap_w)
+                  v, jl_w, iap_w, acc, out, drv, mc, work)
         xw[c] = x[c] - h[c]
         _residual(xw, q0, solve, n_h, free_vref, velocity, p_target, vref0, v_scale, xs, seat_state,
                   free, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, rm, q,
-                  v, jl_w, iap_w)
+                  v, jl_w, iap_w, acc, out, drv, mc, work)
         xw[c] = x[c]
         for i in range(m):
             jac[i, c] = (rp[i] - rm[i]) / (2.0 * h[c])
-    return f, jac
 
 
 def kernel_arrays(model: Model) -> tuple:
@@ -107,12 +142,10 @@ def kernel_arrays(model: Model) -> tuple:
 
 def rest_states(model: Model, q: np.ndarray) -> np.ndarray:
     """The extra states (layout IXS...) at rest: activations at their targets, Prony branches
-    relaxed, the tissue columns' lengths at ``q``, the seat at its static displacement."""
+    relaxed, the tissue columns' lengths at ``q``, the seat at its static displacement
+    (``kernels.integrator.rest_extras``)."""
     xs = np.zeros(NSTATE - IXS)
-    xs[ISEAT - IXS:ISEAT - IXS + NSEAT] = model.seat_state()
-    xs[IACT - IXS:IACT - IXS + NG] = model.targets
-    for k in range(model.tissue.shape[0]):
-        xs[ITIS_L - IXS + k] = column_length(q, model.tissue, k)
+    rest_extras(xs, model.targets, q, model.tissue, model.seat_state())
     return xs
 
 
