@@ -189,30 +189,70 @@ def build_fmu(model: str, description: str, core: tuple[str, str, str], out_dir:
     return fmu
 
 
-def build_lumbar_spine(out_dir) -> Path:
-    """Write ``LumbarSpine.fmu`` into ``out_dir``."""
+#: the FMU backends: native (the default: C FMI layer and the kernels compiled ahead of time, no
+#: Python at run time) and pythonfmu (the FMU embeds the host's Python and steps the Python code)
+BACKENDS = ("native", "pythonfmu")
+LUMBAR_SPINE_DESCRIPTION = ("Planar lumbar spine occupant model for vertical impact (T11-sacrum, seven "
+                            "viscoelastic joints): seat-pan acceleration in, joint loads and injury risk out")
+LUMBAR_SPINE_EXPERIMENT = {"startTime": 0.0, "stopTime": 0.3, "stepSize": 0.001}
+
+
+def _native():
+    """``native_build.py`` beside this file, loaded under a unique name."""
+    import importlib.util
+    import sys
+
+    name = "lumbar_fmu_native_build_logic"
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, HERE / "native_build.py")
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[name] = mod
+        spec.loader.exec_module(mod)
+    return sys.modules[name]
+
+
+def check_backend(backend: str) -> str:
+    if backend not in BACKENDS:
+        raise BuildError(f"unknown FMU backend {backend!r}: accepted {', '.join(BACKENDS)}")
+    return backend
+
+
+def _validated(fmu: Path) -> Path:
+    problems = validate(fmu)
+    if problems:
+        raise BuildError(f"{fmu.name} does not validate:\n" + "\n".join(problems))
+    return fmu
+
+
+def build_lumbar_spine(out_dir, backend: str = "native", progress=None) -> Path:
+    """Write ``LumbarSpine.fmu`` into ``out_dir`` with ``backend`` (``BACKENDS``)."""
     from lumbar_fmu.fmi.variables import lumbar_spine_variables
 
-    return build_fmu("LumbarSpine", "Planar lumbar spine occupant model for vertical impact "
-                     "(T11-sacrum, seven viscoelastic joints): seat-pan acceleration in, joint loads "
-                     "and injury risk out", ("lumbar_fmu.fmi.occupant", "OccupantFmuCore",
-                                             "OccupantFmuCore"),
-                     Path(out_dir), lumbar_spine_variables(),
-                     {"startTime": 0.0, "stopTime": 0.3, "stepSize": 0.001})
+    if check_backend(backend) == "native":
+        nb = _native()
+        return _validated(nb.build_native(nb.lumbar_spine(LUMBAR_SPINE_DESCRIPTION, LUMBAR_SPINE_EXPERIMENT),
+                                          Path(out_dir), progress))
+    return build_fmu("LumbarSpine", LUMBAR_SPINE_DESCRIPTION, ("lumbar_fmu.fmi.occupant", "OccupantFmuCore",
+                                                               "OccupantFmuCore"),
+                     Path(out_dir), lumbar_spine_variables(), LUMBAR_SPINE_EXPERIMENT)
 
 
-def build_seat(kind: str, out_dir) -> Path:
+def build_seat(kind: str, out_dir, backend: str = "native", progress=None) -> Path:
     """Write the seat FMU of ``kind`` (``lumbar_fmu.fmi.variables.MODEL_IDENTIFIERS``) into ``out_dir``."""
     from lumbar_fmu.fmi.structure import COSIM_STEP
     from lumbar_fmu.fmi.variables import MODEL_IDENTIFIERS, seat_variables
 
-    return build_fmu(MODEL_IDENTIFIERS[kind], f"{kind} seat: floor acceleration and occupant force in, "
-                     "seat-pan motion out", ("lumbar_fmu.fmi.seat", "seat_core", f"seat_core({kind!r})"),
-                     Path(out_dir), seat_variables(kind),
-                     {"startTime": 0.0, "stopTime": 0.3, "stepSize": COSIM_STEP})
+    description = f"{kind} seat: floor acceleration and occupant force in, seat-pan motion out"
+    experiment = {"startTime": 0.0, "stopTime": 0.3, "stepSize": COSIM_STEP}
+    if check_backend(backend) == "native":
+        nb = _native()
+        return _validated(nb.build_native(nb.seat(kind, description, experiment), Path(out_dir), progress))
+    return build_fmu(MODEL_IDENTIFIERS[kind], description, ("lumbar_fmu.fmi.seat", "seat_core",
+                                                            f"seat_core({kind!r})"),
+                     Path(out_dir), seat_variables(kind), experiment)
 
 
-def build_all(out_dir, progress=None) -> list[Path]:
+def build_all(out_dir, progress=None, backend: str = "native") -> list[Path]:
     """Every FMU of the project: LumbarSpine.fmu, the seat FMUs, for each seat the OSP system
     structure that couples it to LumbarSpine.fmu (``cosim/<seat>/OspSystemStructure.xml``), and,
     with fmu-manipulation-toolbox installed (the ``cosim`` extra), the nested FMUs of seat plus
@@ -224,11 +264,12 @@ def build_all(out_dir, progress=None) -> list[Path]:
 
     say = progress or (lambda message: None)
     out_dir = Path(out_dir)
-    say("LumbarSpine.fmu")
-    paths = [build_lumbar_spine(out_dir)]
+    check_backend(backend)
+    say(f"LumbarSpine.fmu ({backend})")
+    paths = [build_lumbar_spine(out_dir, backend, progress)]
     for k in KINDS:
-        say(f"seat FMU: {k}")
-        paths.append(build_seat(k, out_dir))
+        say(f"seat FMU: {k} ({backend})")
+        paths.append(build_seat(k, out_dir, backend, progress))
     for k in KINDS:
         paths.append(seat_occupant(k, out_dir).write_osp(out_dir / "cosim" / k / "OspSystemStructure.xml"))
     if importlib.util.find_spec("fmu_manipulation_toolbox") is None:

@@ -60,15 +60,19 @@ def cmd_demo(a: argparse.Namespace) -> int:
     from .analysis import report
     from .fmi.demo import demo
 
-    j = demo(a.out)
+    j = demo(a.out, progress=_progress(a))
     return _emit(a, j, lambda: report.demo(j))
+
+
+def _progress(a: argparse.Namespace):
+    """A build's progress on stderr (none with --json)."""
+    return None if a.json else (lambda m: print(f"building {m} ...", file=sys.stderr, flush=True))
 
 
 def cmd_build(a: argparse.Namespace) -> int:
     from .fmi.build import build_all
 
-    say = None if a.json else (lambda m: print(f"building {m} ...", file=sys.stderr, flush=True))
-    paths = build_all(a.out, progress=say)
+    paths = build_all(a.out, progress=_progress(a), backend=a.backend)
     return _emit(a, {"fmus": [str(p) for p in paths]}, lambda: "\n".join(f"wrote {p}" for p in paths))
 
 
@@ -244,6 +248,9 @@ def parser() -> argparse.ArgumentParser:
     b = sub.add_parser("build", help="write LumbarSpine.fmu, the seat FMUs, their OSP system "
                        "structures and the nested seat-plus-occupant FMUs")
     b.add_argument("--out", default=".", help="output folder (default .)")
+    b.add_argument("--backend", choices=("native", "pythonfmu"), default="native",
+                   help="native (default): C FMI layer with the kernels compiled ahead of time, no Python "
+                   "at run time, linux64 and win64; pythonfmu: the FMU embeds the host's Python")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.set_defaults(func=cmd_build)
 

@@ -12,10 +12,24 @@ SHARED = REPO.parent / "shared"
 
 @pytest.fixture(scope="session")
 def fmu_dir(tmp_path_factory) -> Path:
+    """Every FMU of ``lumbar-fmu build`` (the native backend)."""
     from lumbar_fmu import build_all
 
     out = tmp_path_factory.mktemp("fmus")
     build_all(out)
+    return out
+
+
+@pytest.fixture(scope="session")
+def pythonfmu_dir(tmp_path_factory) -> Path:
+    """LumbarSpine.fmu and the seat FMUs of the pythonfmu backend (``build --backend pythonfmu``)."""
+    from lumbar_fmu import build_lumbar_spine, build_seat
+    from seats.parameters import KINDS
+
+    out = tmp_path_factory.mktemp("fmus_pythonfmu")
+    build_lumbar_spine(out, backend="pythonfmu")
+    for kind in KINDS:
+        build_seat(kind, out, backend="pythonfmu")
     return out
 
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from ..errors import InputError
 from ..parameters import constants as C
@@ -21,12 +22,24 @@ from ..parameters.subjects import Subject, get_subject
 from ..parameters.tables import read_table
 
 
+@njit(cache=True)
+def weibull_probability(force: float, shape: float, scale: float) -> float:
+    """Weibull probability 1 - exp(-(F/scale)^shape) of one force (N); zero for F <= 0."""
+    f = max(force, 0.0)
+    return 1.0 - math.exp(-((f / scale) ** shape))
+
+
+@njit(cache=True)
+def driz_of(x_max: float, omega: float, gravity: float) -> float:
+    """DRIz from the peak compression ``x_max`` (m) of the DRI oscillator of ``omega`` (rad/s)."""
+    return omega * omega * max(x_max, 0.0) / gravity
+
+
 def weibull(force: float | np.ndarray, shape: float, scale: float) -> float | np.ndarray:
     """Weibull probability 1 - exp(-(F/scale)^shape); zero for F <= 0 (N). A float for a scalar
     force, an array for an array."""
     if np.ndim(force) == 0:
-        f = max(float(force), 0.0)
-        return 1.0 - math.exp(-((f / scale) ** shape))
+        return float(weibull_probability(float(force), shape, scale))
     f = np.maximum(np.asarray(force, dtype=float), 0.0)
     return 1.0 - np.exp(-((f / scale) ** shape))
 
@@ -61,7 +74,7 @@ def curve_risk(force: float | np.ndarray, curve: str) -> float | np.ndarray:
 
 def driz_from_peak(x_max: float) -> float:
     """DRIz from the peak compression ``x_max`` (m) of the DRI oscillator."""
-    return C.DRI_OMEGA ** 2 * max(x_max, 0.0) / C.GRAVITY
+    return float(driz_of(float(x_max), C.DRI_OMEGA, C.GRAVITY))
 
 
 def driz(time: np.ndarray, az: np.ndarray) -> float:

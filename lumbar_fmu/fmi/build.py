@@ -31,17 +31,23 @@ def _module():
     return mod
 
 
-def build_all(out_dir: "str | Path" = ".", progress: Callable | None = None) -> list[Path]:
-    """Write every FMU of the project into ``out_dir`` (see ``build/fmu_build.py``); returns the
-    paths written. ``progress(message)`` is told of each step."""
-    return _module().build_all(out_dir, progress)
+#: the FMU backends (``build/fmu_build.py``): native, the default (no Python at run time), and
+#: pythonfmu (the FMU embeds the host's Python)
+BACKENDS = ("native", "pythonfmu")
 
 
-def build_lumbar_spine(out_dir: "str | Path" = ".") -> Path:
+def build_all(out_dir: "str | Path" = ".", progress: Callable | None = None, backend: str = "native") -> list[Path]:
+    """Write every FMU of the project into ``out_dir`` with ``backend`` (see ``build/fmu_build.py``);
+    returns the paths written. ``progress(message)`` is told of each step."""
+    return _module().build_all(out_dir, progress, backend)
+
+
+def build_lumbar_spine(out_dir: "str | Path" = ".", backend: str = "native",
+                       progress: Callable | None = None) -> Path:
     """Write ``LumbarSpine.fmu`` into ``out_dir``."""
-    return _module().build_lumbar_spine(out_dir)
+    return _module().build_lumbar_spine(out_dir, backend, progress)
 
 
-def build_seat(kind: str, out_dir: "str | Path" = ".") -> Path:
+def build_seat(kind: str, out_dir: "str | Path" = ".", backend: str = "native") -> Path:
     """Write the seat FMU of ``kind`` into ``out_dir``."""
-    return _module().build_seat(kind, out_dir)
+    return _module().build_seat(kind, out_dir, backend)

@@ -3,6 +3,7 @@ loads and risk, and save a plot."""
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -17,13 +18,15 @@ from .fmpy_run import simulate_pulse
 SUBJECT = "M50"
 
 
-def demo(out_dir: "str | Path" = "lumbar_fmu_demo", pulse: str = DEFAULT_PULSE) -> dict:
+def demo(out_dir: "str | Path" = "lumbar_fmu_demo", pulse: str = DEFAULT_PULSE,
+         progress: Callable[[str], None] | None = None) -> dict:
     """Build the FMU into ``out_dir``, run it in fmpy on ``pulse``, save ``demo.png`` and
-    ``demo.json`` there; returns the summary (what ``demo.json`` holds)."""
+    ``demo.json`` there; returns the summary (what ``demo.json`` holds). ``progress(message)`` is
+    told of each step of the build (the first one compiles the model: about a minute)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
-    fmu = build_lumbar_spine(out)
+    fmu = build_lumbar_spine(out, progress=progress)
     t_build = time.perf_counter() - t0
     p = parse_pulse(pulse)
     t0 = time.perf_counter()

@@ -35,14 +35,18 @@ def python_paths() -> list[str]:
     return paths
 
 
-def proxyfmu_environment(base: dict | None = None) -> dict:
-    """Environment for ecospy's ``proxyfmu`` (one process per FMU): LD_PRELOAD of libpython and
-    PYTHONPATH of this environment's site-packages; also makes ecospy's bundled binaries executable
-    (its wheel installs them without the execute bit)."""
+def proxyfmu_environment(base: dict | None = None, embed_python: bool = True) -> dict:
+    """Environment for ecospy's ``proxyfmu`` (one process per FMU). For pythonfmu-backend FMUs
+    (``embed_python``): LD_PRELOAD of libpython and PYTHONPATH of this environment's site-packages;
+    native FMUs need neither. Also makes ecospy's bundled binaries executable (its wheel installs
+    them without the execute bit)."""
     env = dict(os.environ if base is None else base)
-    env["LD_PRELOAD"] = str(libpython())
-    env["PYTHONPATH"] = os.pathsep.join(python_paths() + [p for p in env.get("PYTHONPATH", "").split(
-        os.pathsep) if p])
+    if embed_python:
+        env["LD_PRELOAD"] = str(libpython())
+        env["PYTHONPATH"] = os.pathsep.join(python_paths() + [p for p in env.get("PYTHONPATH", "").split(
+            os.pathsep) if p])
+    else:
+        env.pop("LD_PRELOAD", None)
     try:
         import importlib.util
 

@@ -26,6 +26,32 @@ from .variables import lumbar_spine_variables
 
 _NAMES = {v: k for k, v in SUBJECT_CODES.items()}
 
+#: where an output comes from: the outputs array, the running peaks, the risk at a peak, DRIz at
+#: the DRI oscillator's peak, the validity of the joints' largest compressions
+OUT_KIND_OUT, OUT_KIND_TRACK, OUT_KIND_RISK, OUT_KIND_DRIZ, OUT_KIND_VALID = range(5)
+
+
+def output_sources() -> dict[str, tuple[int, int]]:
+    """Every output of LumbarSpine.fmu: name -> (OUT_KIND_*, index into outputs or peaks). Both
+    backends read their outputs through this table."""
+    src = {}
+    for j, name in enumerate(JOINT_NAMES):
+        src[f"{name}.Fz"] = (OUT_KIND_OUT, OUT_FZ + j)
+        src[f"{name}.Fx"] = (OUT_KIND_OUT, OUT_FX + j)
+        src[f"{name}.My"] = (OUT_KIND_OUT, OUT_MY + j)
+    src["T12L1.Fz_peak"] = (OUT_KIND_TRACK, TR_PEAK_FZ + J_T12L1)
+    src["risk.T12L1"] = (OUT_KIND_RISK, TR_PEAK_FZ + J_T12L1)
+    src["DRIz"] = (OUT_KIND_DRIZ, TR_DRI_XMAX)
+    src["lumbar_load_peak"] = (OUT_KIND_TRACK, TR_PEAK_FZ + J_L5S1)
+    src["iap.p"] = (OUT_KIND_OUT, OUT_IAP)
+    for i, grp in enumerate(GROUPS):
+        src[f"muscle.{grp}"] = (OUT_KIND_OUT, OUT_MUSCLE + i)
+    src["seat.Fz"] = (OUT_KIND_OUT, OUT_SEAT_FZ)
+    src["torso.az"] = (OUT_KIND_OUT, OUT_TORSO_AZ)
+    src["pelvis.az"] = (OUT_KIND_OUT, OUT_PELVIS_AZ)
+    src["valid"] = (OUT_KIND_VALID, TR_MAX_COMPRESSION)
+    return src
+
 
 class OccupantFmuCore(FmuMachine):
     """State machine and numerics of LumbarSpine.fmu. ``log(msg, level)`` reports to the host."""
@@ -47,11 +73,9 @@ class OccupantFmuCore(FmuMachine):
 
     def _check_params(self) -> None:
         subject, activation, muscles = self._params()[:3]
-        if subject not in _NAMES:
-            raise FmuCallError(f"parameter subject = {subject} is not accepted: 1 (M50), 2 (F50), 3 (F85)")
-        if activation not in ACTIVATION_CODES:
-            raise FmuCallError(f"parameter activation = {activation} is not accepted: "
-                               + ", ".join(f"{k} ({n})" for k, n in ACTIVATION_CODES.items()))
+        for name, value, accepted in (("subject", subject, _NAMES), ("activation", activation, ACTIVATION_CODES)):
+            if value not in accepted:
+                raise FmuCallError(f"parameter {name} = {value} is not accepted: {self.variables[name].choices}")
         if not muscles and activation != 0:
             raise FmuCallError(f"parameter activation = {activation} ({ACTIVATION_CODES[activation]}) "
                                "needs muscles = true; without the musculature only 0 (none) applies")
@@ -78,27 +102,23 @@ class OccupantFmuCore(FmuMachine):
 
     # -- FmuMachine hooks -------------------------------------------------------------------
     def _output_getters(self) -> dict:
-        """Closures reading each output straight from the simulation's state arrays (which stay the
-        same objects for the life of a model: state restores copy into them)."""
+        """Closures reading each output (``output_sources``) straight from the simulation's state
+        arrays (which stay the same objects for the life of a model: state restores copy into them)."""
         st = self.sim.state
         out, track = st.out, st.track
-        g = {}
-        for j, name in enumerate(JOINT_NAMES):
-            g[f"{name}.Fz"] = (lambda i=OUT_FZ + j: out[i])
-            g[f"{name}.Fx"] = (lambda i=OUT_FX + j: out[i])
-            g[f"{name}.My"] = (lambda i=OUT_MY + j: out[i])
-        g["T12L1.Fz_peak"] = lambda: track[TR_PEAK_FZ + J_T12L1]
-        g["risk.T12L1"] = self.risk
-        g["DRIz"] = lambda: driz_from_peak(track[TR_DRI_XMAX])
-        g["lumbar_load_peak"] = lambda: track[TR_PEAK_FZ + J_L5S1]
-        g["iap.p"] = lambda: out[OUT_IAP]
-        for i, grp in enumerate(GROUPS):
-            g[f"muscle.{grp}"] = (lambda i=i: out[OUT_MUSCLE + i])
-        g["seat.Fz"] = lambda: out[OUT_SEAT_FZ]
-        g["torso.az"] = lambda: out[OUT_TORSO_AZ]
-        g["pelvis.az"] = lambda: out[OUT_PELVIS_AZ]
-        g["valid"] = self.valid
-        return g
+
+        def getter(kind: int, i: int) -> Callable[[], object]:
+            if kind == OUT_KIND_OUT:
+                return lambda: out[i]
+            if kind == OUT_KIND_TRACK:
+                return lambda: track[i]
+            if kind == OUT_KIND_RISK:
+                return self.risk
+            if kind == OUT_KIND_DRIZ:
+                return lambda: driz_from_peak(track[i])
+            return self.valid
+
+        return {name: getter(kind, i) for name, (kind, i) in output_sources().items()}
 
     def _time(self) -> float:
         return self.sim.t

@@ -15,7 +15,9 @@ from seats.parameters import PARAMETERS, check_kind, values
 
 from ..model.assembly import design_occupant_mass
 from ..parameters import constants as C
+from ..parameters.activation_states import ACTIVATION_CODES
 from ..parameters.anatomy import CONTRACT_JOINTS, GROUPS
+from ..parameters.subjects import SUBJECT_CODES
 
 #: Unit definitions: name -> SI base-unit exponents.
 UNITS = {
@@ -49,6 +51,8 @@ class Variable:
     start: float | int | bool | None = None
     min: float | None = None
     max: float | None = None
+    #: the accepted values of an enumeration, as a message names them ("1 (M50), 2 (F50), ...")
+    choices: str | None = None
 
 
 _G = C.MAX_SEAT_ACCELERATION
@@ -76,10 +80,10 @@ def lumbar_spine_variables() -> tuple[Variable, ...]:
         Variable("seat.ax", "Real", "input", "continuous",
                  "seat-pan fore-aft acceleration, positive forward (0 if unused)", "m/s2", 0.0, -_G, _G),
         Variable("subject", "Integer", "parameter", "fixed", "subject: 1 = M50, 2 = F50, 3 = F85",
-                 None, 1, 1, 3),
+                 None, 1, 1, 3, ", ".join(f"{c} ({n})" for n, c in SUBJECT_CODES.items())),
         Variable("activation", "Integer", "parameter", "fixed",
                  "muscle activation: 0 = no active muscle, 1 = relaxed, 2 = tensed, 3 = custom (act.*)",
-                 None, 1, 0, 3),
+                 None, 1, 0, 3, ", ".join(f"{k} ({n})" for k, n in ACTIVATION_CODES.items())),
     ]
     for g in GROUPS:
         v.append(Variable(f"act.{g}", "Real", "parameter", "fixed",

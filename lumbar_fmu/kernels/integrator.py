@@ -267,7 +267,10 @@ def prime_with(y: np.ndarray, acc: np.ndarray, out: np.ndarray, a_z: float, mass
 
 
 #: scratch floats ``advance_with`` needs (velocity estimate, force-kernel work, Prony factors)
-NSCRATCH = NQ + NWORK + 4 * NPRONY
+#: scratch of ``advance_with``: the velocity estimate, the force work, the Prony factors, then the
+#: step size they and the activation factors were computed for (NaN: none yet) and those two factors
+SCRATCH_DT = NQ + NWORK + 4 * NPRONY
+NSCRATCH = SCRATCH_DT + 3
 
 
 @njit(cache=True, error_model="numpy")
@@ -290,7 +293,15 @@ def advance(y: np.ndarray, track: np.ndarray, acc: np.ndarray, out: np.ndarray, 
     the pan is integrated here with the occupant: the monolithic coupled solve).
     """
     return advance_with(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, opt, strands,
-                        mus, tissue, iap, seat, dri_w, dri_z, rec, rec_stride, np.empty(NSCRATCH))
+                        mus, tissue, iap, seat, dri_w, dri_z, rec, rec_stride, fresh_scratch())
+
+
+@njit(cache=True)
+def fresh_scratch() -> np.ndarray:
+    """A scratch for ``advance_with`` holding no factors yet."""
+    scratch = np.empty(NSCRATCH)
+    scratch[SCRATCH_DT] = math.nan
+    return scratch
 
 
 @njit(cache=True, error_model="numpy")
@@ -300,7 +311,9 @@ def advance_with(y: np.ndarray, track: np.ndarray, acc: np.ndarray, out: np.ndar
                  strands: np.ndarray | None, mus: np.ndarray | None, tissue: np.ndarray | None,
                  iap: np.ndarray | None, seat: np.ndarray | None, dri_w: float, dri_z: float,
                  rec: np.ndarray, rec_stride: int, scratch: np.ndarray) -> int:
-    """``advance`` with its scratch (NSCRATCH floats) given: no allocation (the native FMUs' entry)."""
+    """``advance`` with its scratch (NSCRATCH floats) given: no allocation (the native FMUs' entry).
+    The Prony and activation factors of ``dt`` are kept in the scratch and reused while ``dt`` and
+    the model stay the same: a new model needs a scratch whose SCRATCH_DT is NaN (``fresh_scratch``)."""
     two_zw = 2.0 * dri_z * dri_w
     w2 = dri_w * dri_w
     h = 0.5 * dt
@@ -317,16 +330,20 @@ def advance_with(y: np.ndarray, track: np.ndarray, acc: np.ndarray, out: np.ndar
     vp = scratch[:NQ]
     work = scratch[NQ:NQ + NWORK]
     decay = scratch[NQ + NWORK:NQ + NWORK + 2 * NPRONY]
-    gain = scratch[NQ + NWORK + 2 * NPRONY:NSCRATCH]
-    decay[:] = 0.0
-    gain[:] = 0.0
+    gain = scratch[NQ + NWORK + 2 * NPRONY:SCRATCH_DT]
     held = ain.shape[0] == 1
     e_act = 0.0
     e_deact = 0.0
     if strands is not None:
-        e_act = math.exp(-dt / mus[MP_TAU_ACT])
-        e_deact = math.exp(-dt / mus[MP_TAU_DEACT])
-        prony_factors(tissue, dt, decay, gain)
+        if scratch[SCRATCH_DT] != dt:  # the factors of this step size, once (a caller keeps its scratch)
+            decay[:] = 0.0
+            gain[:] = 0.0
+            prony_factors(tissue, dt, decay, gain)
+            scratch[SCRATCH_DT + 1] = math.exp(-dt / mus[MP_TAU_ACT])
+            scratch[SCRATCH_DT + 2] = math.exp(-dt / mus[MP_TAU_DEACT])
+            scratch[SCRATCH_DT] = dt
+        e_act = scratch[SCRATCH_DT + 1]
+        e_deact = scratch[SCRATCH_DT + 2]
     for k in range(n):
         k0 = 0 if held else k
         k1 = 0 if held else k + 1

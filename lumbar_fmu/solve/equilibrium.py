@@ -18,6 +18,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
+from numba import njit
 
 from seats.elements import static_displacement
 from seats.parameters import SP_MASS
@@ -66,6 +67,35 @@ def static_equilibrium(model: Model, hold_posture: bool | None = None, tol: floa
     return _solve(model, hold_posture, tol, max_iter, free_vref=False, q_start=q_start)
 
 
+@njit(cache=True)
+def settle_into_seat(q0: np.ndarray, free: np.ndarray, total_mass: float, sum_kn: float, g: float) -> None:
+    """Start the static problem with the occupant sunk evenly into the seat contact by its weight
+    (``q0`` in place; ``sum_kn``: the contact points' total normal stiffness, N/m)."""
+    sink = total_mass * g / sum_kn
+    for b in range(q0.size // 3):
+        q0[3 * b + 1] -= sink * free[3 * b + 1]
+
+
+def static_problem(model: Model, hold_posture: bool, free_vref: bool) -> tuple:
+    """The unknowns of the static problem: (solve, n_h, lim, hstep): the position DOF solved for,
+    the number of bending rest angles solved instead of the held pitches (``hold_posture``), and
+    per unknown the largest Newton step and the finite-difference step (the IAP reference volume
+    last when ``free_vref``)."""
+    free = np.flatnonzero(model.free > 0)
+    if hold_posture:
+        held = {3 * b + 2 for b in range(SACRUM + 1, SACRUM + 1 + NJ)}
+        solve = np.array([i for i in free if i not in held], dtype=np.int64)
+        n_h = NJ
+    else:
+        solve = free.astype(np.int64)
+        n_h = 0
+    lim = np.concatenate([np.where(solve % 3 == 2, 0.035, 2e-3), np.full(n_h, 0.035),
+                          np.full(1 if free_vref else 0, 5.0)])
+    hstep = np.concatenate([np.full(len(solve), 1e-9), np.full(n_h, 1e-9),
+                            np.full(1 if free_vref else 0, 1e-6)])
+    return solve, n_h, lim, hstep
+
+
 def _solve(model: Model, hold_posture: bool, tol: float, max_iter: int,
            free_vref: bool, q_start: np.ndarray | None = None) -> tuple[np.ndarray, Model]:
     q0 = model.q_ref.copy() if q_start is None else q_start.copy()
@@ -73,17 +103,9 @@ def _solve(model: Model, hold_posture: bool, tol: float, max_iter: int,
     if len(free) == 0 and not free_vref:
         return q0, model
     if len(model.cps) and q_start is None:
-        # start with the occupant sunk evenly into the seat contact by its weight
-        sink = model.total_mass * model.opt[OPT_G] / float(np.sum(model.cps[:, CP_KN]))
-        q0[1::3] -= sink * model.free[1::3]
-    if hold_posture:
-        held = np.array([3 * b + 2 for b in range(SACRUM + 1, SACRUM + 1 + NJ)])
-        solve = np.array([i for i in free if i not in set(held)], dtype=int)
-    else:
-        held = np.zeros(0, dtype=int)
-        solve = free
+        settle_into_seat(q0, model.free, model.total_mass, float(np.sum(model.cps[:, CP_KN])), model.opt[OPT_G])
+    solve, n_h, lim, hstep = static_problem(model, hold_posture, free_vref)
     n_q = len(solve)
-    n_h = len(held)
     p_target = model.iap[IP_PREF] if free_vref else 0.0
     v_scale = model.iap[IP_AREA] * 1e-3  # volume of 1 mm of cavity height (m^3)
 
@@ -100,9 +122,6 @@ def _solve(model: Model, hold_posture: bool, tol: float, max_iter: int,
         return q, jl, iap
 
     x0 = np.concatenate([q0[solve], np.zeros(n_h), np.zeros(1 if free_vref else 0)])
-    lim = np.concatenate([np.where(solve % 3 == 2, 0.035, 2e-3), np.full(n_h, 0.035),
-                          np.full(1 if free_vref else 0, 5.0)])
-    hstep = np.concatenate([np.full(n_q, 1e-9), np.full(n_h, 1e-9), np.full(1 if free_vref else 0, 1e-6)])
     xs = rest_states(model, q0)
     args = (q0, solve.astype(np.int64), n_h, free_vref, p_target, float(model.iap[IP_VREF]),
             v_scale, xs, model.seat_state(), free.astype(np.int64)) + kernel_arrays(model)

@@ -14,6 +14,10 @@ from fmpy.fmi2 import (
 )
 
 
+#: FMI 2.0 status codes
+OK, WARNING, DISCARD, ERROR, FATAL = range(5)
+
+
 class Host:
     """One FMU instance driven through fmpy's low-level API, with its log messages collected."""
 

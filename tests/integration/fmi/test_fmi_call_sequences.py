@@ -1,6 +1,6 @@
 """Property-based: random FMI 2.0 call sequences on each FMU from an adversarial host (hypothesis, in
 a subprocess so that a crash is seen as one): calls out of order, bad values, outputs set, states
-garbled, and calls that go on after fmi2Fatal (which FMI 2.0 forbids the host). The host never dies,
+garbled, and calls that go on after fmi2Error or fmi2Fatal (which FMI 2.0 forbids the host). The host never dies,
 every refusal comes with a log message, and a clean instance afterwards still gives finite outputs.
 
 Before ``pythonfmu_adapter._fatal_safe`` these sequences crashed the host (SIGSEGV) after a few
@@ -108,7 +108,9 @@ print(json.dumps(done))
 
 
 @pytest.mark.parametrize("fmu", ["LumbarSpine.fmu", "SeatStroking.fmu"])
-def test_random_call_sequences_never_kill_the_host(fmu_dir, fmu):
-    r = in_subprocess(SEQUENCES.replace("N,", "100,"), fmu_dir / fmu, HEADER)
-    assert r["sequences"] == 100 and r["refused"] > 40 and r["fatal"] > 10
+def test_random_call_sequences_never_kill_the_host(backend_dir, backend, fmu):
+    r = in_subprocess(SEQUENCES.replace("N,", "100,"), backend_dir / fmu, HEADER)
+    assert r["sequences"] == 100 and r["refused"] > 40
+    # the native FMUs never give fmi2Fatal; pythonfmu 0.7 gives it for any Python exception
+    assert r["fatal"] == 0 if backend == "native" else r["fatal"] > 10
     assert r["ok_after"] and all(math.isfinite(v) and abs(v) < 1e6 for v in r["ok_after"])

@@ -6,7 +6,7 @@ import textwrap
 
 import numpy as np
 import pytest
-from fmu_host import HEADER, Host, in_subprocess, json_line
+from fmu_host import DISCARD, ERROR, FATAL, HEADER, OK, Host, in_subprocess, json_line
 
 from lumbar_fmu.experiments.seated import run
 from lumbar_fmu.fmi.fmpy_run import OUTPUTS, simulate_pulse
@@ -179,10 +179,9 @@ def test_variable_communication_steps(lumbar_fmu_path, api_run):
 
 
 #: FMI 2.0 status codes
-OK, DISCARD, FATAL = 0, 2, 4
 
 
-def test_bad_input_is_discarded_and_the_host_survives(lumbar_fmu_path):
+def test_bad_input_is_discarded_and_the_host_survives(lumbar_fmu_path, backend):
     r = in_subprocess("""
     h = Host(FMU_PATH, "nan")
     h.step(1e-3)
@@ -199,18 +198,21 @@ def test_bad_input_is_discarded_and_the_host_survives(lumbar_fmu_path):
     print(json.dumps({"nan": nan, "big": big, "tiny": tiny, "ok": ok, "after": after,
                       "log": [m for _, _, m in h.log]}))
     """, lumbar_fmu_path, HEADER)
-    assert r["nan"] == DISCARD and r["big"] == DISCARD and r["tiny"] == DISCARD and r["ok"] == OK
+    # a bad input: fmi2Discard, nothing done; a bad step size is the host's error (pythonfmu has
+    # only fmi2Discard for it)
+    assert r["nan"] == DISCARD and r["big"] == DISCARD and r["ok"] == OK
+    assert r["tiny"] == (ERROR if backend == "native" else DISCARD)
     log = "\n".join(r["log"])
     assert "input seat.az = nan: NaN or infinite" in log
     assert "input seat.az (kinematic) = 1e+05 m/s2 is beyond the accepted 4903 m/s2 (500 g)" in log
-    assert "communication step 5e-324 s outside the accepted range 1e-09 to 10 s" in log
+    assert "s outside the accepted range 1e-09 to 10 s" in log
     assert math.isfinite(r["after"])
 
 
-def test_a_severe_pulse_is_an_error_at_onset_not_a_climb_to_62_kN(lumbar_fmu_path):
+def test_a_severe_pulse_is_an_error_at_onset_not_a_climb_to_62_kN(lumbar_fmu_path, backend):
     # before: fmi2OK while T12L1.Fz climbed 5 -> 62 kN and iap.p fell to -13.7 kPa; "state stopped
     # being finite" at 0.114 s. Now the step where a joint leaves the valid range is refused with the
-    # API's message (pythonfmu: fmi2Discard, see the adapter) and so is every step after it.
+    # API's message: fmi2Error (pythonfmu: fmi2Discard, see the adapter), and so is every step after it.
     from lumbar_fmu.experiments.pulses import parse_pulse
 
     p = parse_pulse("halfsine:100g:200ms")
@@ -236,12 +238,13 @@ def test_a_severe_pulse_is_an_error_at_onset_not_a_climb_to_62_kN(lumbar_fmu_pat
     print(json.dumps({"k": k, "status": status, "after": after, "peaks": peaks,
                       "log": [m for _, _, m in h.log]}))
     """.replace("AZ", repr([float(a) for a in p.az(t)])), lumbar_fmu_path, HEADER)
-    assert r["status"] == DISCARD and r["after"] == DISCARD
+    refused = ERROR if backend == "native" else DISCARD
+    assert r["status"] == refused and r["after"] == refused
     # the API's onset, 0.09995 s, falls in the 100th communication step (held input: within a step)
     assert r["k"] in (99, 100)
     log = "\n".join(r["log"])
     assert "joint L5S1 pulled apart 10.0 mm, past the 10 mm the disc and ligaments hold" in log
-    assert "do_step refused" in log
+    assert ("fmi2DoStep refused" if backend == "native" else "do_step refused") in log
     # up to the refusal the outputs stay physical: tens of kN at most, IAP below one atmosphere
     assert r["peaks"][0] < 20e3 and r["peaks"][1] < 20e3 and r["peaks"][2] < 101325.0
 
@@ -251,9 +254,9 @@ def test_a_severe_pulse_is_an_error_at_onset_not_a_climb_to_62_kN(lumbar_fmu_pat
     ("activation", "-1", "parameter activation = -1"),
     ("gravity", "math.nan", "parameter gravity = nan"),
 ])
-def test_each_bad_parameter_is_fatal_with_its_reason(lumbar_fmu_path, name, value, message):
-    # before: fmi2OK from exitInitializationMode. pythonfmu 0.7 has no fmi2Error path out of it (any
-    # exception becomes fmi2Fatal): fatal, naming the parameter and its accepted values
+def test_each_bad_parameter_is_an_error_with_its_reason(lumbar_fmu_path, backend, name, value, message):
+    # before: fmi2OK from exitInitializationMode. Now fmi2Error, naming the parameter and its
+    # accepted values (pythonfmu 0.7 has no fmi2Error path out of it: fmi2Fatal)
     r = in_subprocess(f"""
     h = Host(FMU_PATH, "bad", init=False)
     h.fmu.setupExperiment(startTime=0.0)
@@ -271,52 +274,79 @@ def test_each_bad_parameter_is_fatal_with_its_reason(lumbar_fmu_path, name, valu
     g.close()
     print(json.dumps({{"status": status, "ok": ok, "log": [m for _, _, m in h.log]}}))
     """, lumbar_fmu_path, HEADER)
-    assert r["status"] == FATAL
+    assert r["status"] == (ERROR if backend == "native" else FATAL)
     assert message in "\n".join(r["log"]), r["log"]
     assert math.isfinite(r["ok"])
 
 
-def test_bad_parameters_and_call_order(lumbar_fmu_path):
-    # pythonfmu 0.7 turns any Python exception into fmi2Fatal: a bad parameter stops the instance at
-    # exitInitializationMode with fmi2Fatal and its reason; the host terminates and frees it and
-    # goes on with other instances. Refused calls that can be ignored are logged and ignored.
+#: what each backend says to a call it refuses: (status, words in the log)
+REFUSALS = {
+    "native": {
+        "early_step": (ERROR, "call fmi2ExitInitializationMode first"),
+        "exit": (ERROR, "parameter subject = 7 is not accepted: 1 (M50), 2 (F50), 3 (F85)"),
+        "gap": (ERROR, "steps must follow each other"),
+        "parameter_after_init": (ERROR, "parameter subject is fixed after initialisation"),
+        "set_output": (ERROR, "T12L1.Fz is an output and cannot be set"),
+        "unknown_vr": (ERROR, "unknown value reference 9999"),
+        "wrong_type": (ERROR, "is an Integer, not a Real"),
+    },
+    # pythonfmu 0.7 turns any Python exception into fmi2Fatal: what can be ignored is logged and
+    # ignored (fmi2OK), a bad parameter is fatal
+    "pythonfmu": {
+        "early_step": (DISCARD, "exit_initialization_mode first"),
+        "exit": (FATAL, "parameter subject = 7 is not accepted: 1 (M50), 2 (F50), 3 (F85)"),
+        "gap": (DISCARD, "steps must follow each other"),
+        "parameter_after_init": (OK, "fixed after initialisation"),
+        "set_output": (OK, "set T12L1.Fz: an output cannot be set"),
+        "unknown_vr": (FATAL, ""),
+        "wrong_type": (FATAL, ""),
+    },
+}
+
+
+def test_bad_parameters_and_call_order(lumbar_fmu_path, backend):
     r = in_subprocess("""
-    out = {}
+    out, logs = {}, {}
+    def call(key, host, fn):
+        n = len(host.log)
+        out[key] = status(fn)
+        logs[key] = "\\n".join(m for _, _, m in host.log[n:])
     h = Host(FMU_PATH, "bad", init=False)
-    out["early_step"] = status(lambda: h.step(1e-3))
+    call("early_step", h, lambda: h.step(1e-3))
     h.fmu.setupExperiment(startTime=0.0)
     h.fmu.enterInitializationMode()
     h.set("subject", 7)
-    out["exit"] = status(h.fmu.exitInitializationMode)
-    h.close()
+    call("exit", h, h.fmu.exitInitializationMode)
+    h.fmu.freeInstance()
     g = Host(FMU_PATH, "gap")
     g.step(1e-3)
-    out["gap"] = status(lambda: g.fmu.doStep(currentCommunicationPoint=0.5, communicationStepSize=1e-3))
-    g.set("subject", 2)  # a parameter after initialisation: ignored, with an error logged
+    call("gap", g, lambda: g.fmu.doStep(currentCommunicationPoint=0.5, communicationStepSize=1e-3))
+    call("parameter_after_init", g, lambda: g.set("subject", 2))
     out["subject_after_init"] = g.get("subject")
     for _ in range(5):  # outputs cannot be set: refused five times, the host lives on
-        g.set("T12L1.Fz", 1.0)
+        call("set_output", g, lambda: g.set("T12L1.Fz", 1.0))
     g.step(1e-3)
     out["still_stepping"] = g.get("T12L1.Fz")
     g.close()
-    out["log"] = [m for _, _, m in h.log] + [m for _, _, m in g.log]
-    print(json.dumps(out))
+    k = Host(FMU_PATH, "vr")
+    call("unknown_vr", k, lambda: k.fmu.setReal([9999], [1.0]))
+    k.fmu.freeInstance()
+    k = Host(FMU_PATH, "type")
+    call("wrong_type", k, lambda: k.fmu.getReal([k.vr["subject"]]))
+    k.fmu.freeInstance()
+    print(json.dumps({"out": out, "logs": logs}))
     """, lumbar_fmu_path, HEADER)
-    assert r["early_step"] == DISCARD
-    assert r["exit"] == FATAL
-    assert r["gap"] == DISCARD
-    assert r["subject_after_init"] == 1
-    log = "\n".join(r["log"])
-    assert "parameter subject = 7 is not accepted: 1 (M50), 2 (F50), 3 (F85)" in log
-    assert "exit_initialization_mode first" in log
-    assert "steps must follow each other" in log
-    assert "fixed after initialisation" in log
-    assert "set T12L1.Fz: an output cannot be set" in log
-    assert math.isfinite(r["still_stepping"])
+    for key, (expected, words) in REFUSALS[backend].items():
+        assert r["out"][key] == expected, (key, r["out"][key], r["logs"][key])
+        assert words in r["logs"][key], (key, r["logs"][key])
+        if expected != OK:
+            assert r["logs"][key], ("refused without a message", key)
+    assert r["out"]["subject_after_init"] == 1
+    assert math.isfinite(r["out"]["still_stepping"])
 
 
-def test_rejected_state_blobs_are_fatal_and_harmless(lumbar_fmu_path):
-    # two fatal statuses on one instance, then a garbage collection: pythonfmu 0.7 used to crash
+def test_rejected_state_blobs_are_errors_and_harmless(lumbar_fmu_path, backend):
+    # two rejected states on one instance, then a garbage collection: pythonfmu 0.7 used to crash
     # the host here (SIGSEGV; pythonfmu_adapter._fatal_safe)
     r = in_subprocess("""
     h = Host(FMU_PATH, "blob")
@@ -338,10 +368,14 @@ def test_rejected_state_blobs_are_fatal_and_harmless(lumbar_fmu_path):
     gc.collect()
     print(json.dumps({"statuses": statuses, "ok": ok, "log": [m for _, _, m in h.log]}))
     """, lumbar_fmu_path, HEADER)
-    assert r["statuses"] == [FATAL, FATAL]
     log = "\n".join(r["log"])
-    assert "not a serialised state of this FMU (unreadable bytes)" in log
-    assert "a state of 'SeatRigid', not of LumbarSpine" in log
+    if backend == "native":
+        assert r["statuses"] == [ERROR, ERROR]
+        assert "7 bytes are not a serialised state of this FMU" in log
+    else:
+        assert r["statuses"] == [FATAL, FATAL]
+        assert "not a serialised state of this FMU (unreadable bytes)" in log
+        assert "a state of 'SeatRigid', not of LumbarSpine" in log
     assert math.isfinite(r["ok"])
 
 
@@ -414,10 +448,12 @@ def test_ecospy_in_process(lumbar_fmu_path):
 
 
 @pytest.mark.skipif(_ecos_available() is not None, reason="ecospy cannot load (install libtbb12)")
-def test_ecospy_proxyfmu_out_of_process(lumbar_fmu_path, tmp_path):
+def test_ecospy_proxyfmu_out_of_process(lumbar_fmu_path, backend, tmp_path):
     from lumbar_fmu.fmi.hosts import proxyfmu_environment
 
-    env = proxyfmu_environment()
+    # the native FMU runs in proxyfmu's own process as it is: no LD_PRELOAD, no PYTHONPATH
+    env = proxyfmu_environment(embed_python=backend == "pythonfmu")
+    assert ("LD_PRELOAD" in env) == (backend == "pythonfmu")
     code = textwrap.dedent("""
     import json
     from ecospy.EcosSimulation import EcosSimulation

@@ -88,7 +88,7 @@ def test_suspension_fmu_alone_rests_and_resonates(fmu_dir):
     assert math.hypot(*coef) / amp == pytest.approx(analytic, rel=0.01)
 
 
-def test_seat_fmu_bad_parameter_and_nan_input(fmu_dir):
+def test_seat_fmu_bad_parameter_and_nan_input(backend_dir, backend):
     r = in_subprocess("""
     out = {}
     h = Host(FMU_PATH, "bad", init=False)
@@ -96,7 +96,7 @@ def test_seat_fmu_bad_parameter_and_nan_input(fmu_dir):
         h.initialize({"limit_load_g": 50.0})
         out["init"] = 0
     except Exception as e:
-        out["init"] = e.status  # pythonfmu: fmi2Fatal, the one error status it can give
+        out["init"] = e.status  # native: fmi2Error; pythonfmu: fmi2Fatal, the one error status it can give
     h.close()
     g = Host(FMU_PATH, "nan")
     g.step(1e-3)
@@ -111,21 +111,21 @@ def test_seat_fmu_bad_parameter_and_nan_input(fmu_dir):
     g.close()
     out["log"] = [m for _, _, m in h.log + g.log]
     print(json.dumps(out))
-    """, fmu_dir / "SeatStroking.fmu", HEADER)
-    assert r["init"] == 4 and r["nan"] != "ok"
+    """, backend_dir / "SeatStroking.fmu", HEADER)
+    assert r["init"] == (3 if backend == "native" else 4) and r["nan"] != "ok"
     log = "\n".join(r["log"])
-    assert "limit_load_g = 50.0 outside the accepted range 2-40" in log
+    assert f"limit_load_g = {'50' if backend == 'native' else '50.0'} outside the accepted range 2-40" in log
     assert "floor.az = nan: NaN or infinite" in log
     assert math.isfinite(r["after"])
 
 
-def test_static_load_mismatch_is_reported(fmu_dir):
+def test_static_load_mismatch_is_reported(backend_dir):
     r = in_subprocess("""
     h = Host(FMU_PATH, "mismatch", start_values={"occupant_static_load": 100.0})
     h.step(1e-3)
     h.close()
     print(json.dumps({"log": [m for _, _, m in h.log]}))
-    """, fmu_dir / "SeatSuspension.fmu", HEADER)
+    """, backend_dir / "SeatSuspension.fmu", HEADER)
     assert any("set it to the occupant's static seat.Fz" in m for m in r["log"])
     # the default static load is the M50 occupant's static seat force
     from lumbar_fmu.fmi.cosim import static_seat_force

@@ -1,0 +1,313 @@
+"""Build logic of the native FMUs: the engines compiled ahead of time, linked with the C FMI layer.
+
+For each FMU: the engine's entry points (``lumbar_fmu.fmi.native.*_entries``) are compiled by
+Numba and re-targeted by llvmlite to x86_64 Linux and Windows objects
+(``lumbar_fmu.fmi.native.objects``); ``native/fmi2_native.c`` with a generated ``model.h`` (the
+variable table, the GUID, the messages) is linked with them by ``python -m ziglang cc`` into
+``binaries/linux64/<id>.so`` and ``binaries/win64/<id>.dll``; the model data (every variant the
+parameters select) goes to ``resources/<id>.bin``; ``modelDescription.xml`` is written from the
+variable table. Objects and data are cached by a hash of the sources (``cache_folder``), so a
+second build only links. The binaries need libc and libm (Linux) or the C runtime (Windows).
+"""
+from __future__ import annotations
+
+import datetime
+import hashlib
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import uuid
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from xml.dom.minidom import parseString
+from xml.etree import ElementTree as ET
+
+from lumbar_fmu.errors import BuildError
+
+HERE = Path(__file__).resolve().parent
+C_LAYER = HERE / "native" / "fmi2_native.c"
+#: platform folder -> (zig target, library suffix)
+PLATFORMS = {"linux64": ("x86_64-linux-gnu.2.17", ".so"), "win64": ("x86_64-windows-gnu", ".dll")}
+_NAMESPACE = uuid.UUID("6f1c7a52-51a3-4f0e-9b0e-8d3f5a2b7c10")
+
+
+@dataclass
+class NativeFmu:
+    """What one native FMU is made of."""
+
+    model: str
+    description: str
+    variables: tuple
+    entries: object  # () -> {C name: cfunc}
+    n_state: int
+    n_work: int
+    selectors: list[str]
+    variants: object  # () -> [(selector values, model data)]
+    messages: dict[int, str]
+    names: tuple[str, ...]
+    checked_inputs: set[str]
+    default_experiment: dict
+    extra: dict = field(default_factory=dict)
+
+
+def source_hash() -> str:
+    """A hash of everything the engines and data come from: the packages' sources and data, the C
+    layer, the Python, Numba and llvmlite versions."""
+    import llvmlite
+    import numba
+
+    import lumbar_fmu
+    import seats
+
+    h = hashlib.sha256(f"{sys.version}|{numba.__version__}|{llvmlite.__version__}".encode())
+    roots = [Path(lumbar_fmu.__file__).parent, Path(seats.__file__).parent, HERE]
+    shared = Path(lumbar_fmu.__file__).resolve().parents[1].parent / "shared" / "data"
+    if shared.is_dir():
+        roots.append(shared)
+    for root in roots:
+        for f in sorted(root.rglob("*")):
+            if f.is_file() and f.suffix not in (".pyc", ".nbi", ".nbc") and "__pycache__" not in f.parts:
+                h.update(str(f.relative_to(root)).encode())
+                h.update(f.read_bytes())
+    return h.hexdigest()[:20]
+
+
+def cache_folder() -> Path:
+    """Where compiled objects and model data are kept between builds (``LUMBAR_FMU_CACHE``, else
+    ``~/.cache/lumbar-fmu``)."""
+    base = os.environ.get("LUMBAR_FMU_CACHE") or (Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+                                                 / "lumbar-fmu")
+    return Path(base) / "native"
+
+
+def _compiled(fmu: NativeFmu, key: str, say) -> tuple[dict[str, list[Path]], Path, Path]:
+    """The objects per platform, the stubs' C source and the data file of ``fmu``, from the cache
+    or made now."""
+    from lumbar_fmu.fmi.native.memory import data_file
+    from lumbar_fmu.fmi.native.objects import TRIPLES, data_symbols, emit_objects, stub_source
+
+    folder = cache_folder() / key / fmu.model
+    done = folder / "complete"
+    objects = {p: [folder / f"{p}-{i}.o" for i in range(2)] for p in TRIPLES}
+    stubs, data = folder / "stubs.c", folder / f"{fmu.model}.bin"
+    if done.is_file():
+        return objects, stubs, data
+    folder.mkdir(parents=True, exist_ok=True)
+    say(f"{fmu.model}: compiling the engine for {', '.join(TRIPLES)} (Numba, then llvmlite; once per "
+        "version, then cached)")
+    entries = fmu.entries()
+    external = set()
+    for platform in TRIPLES:
+        objs, ext = emit_objects(entries, platform)
+        external |= ext
+        objects[platform] = []
+        for i, blob in enumerate(objs):
+            path = folder / f"{platform}-{i}.o"
+            path.write_bytes(blob)
+            objects[platform].append(path)
+    stubs.write_text(stub_source(external, data_symbols(entries)), encoding="utf-8")
+    say(f"{fmu.model}: model data")
+    names = [v.name for v in fmu.variables]
+    data.write_bytes(data_file(len(names), fmu.n_state, fmu.n_work, [names.index(s) for s in fmu.selectors],
+                               fmu.variants()))
+    done.write_text(key, encoding="utf-8")
+    return objects, stubs, data
+
+
+def _c_string(s: str) -> str:
+    return '"' + s.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'
+
+
+def _c_double(x: float) -> str:
+    return "NAN" if math.isnan(x) else repr(float(x))
+
+
+def model_header(fmu: NativeFmu, guid: str, n_model: int) -> str:
+    """``model.h`` of ``fmu``: identifier, GUID, sizes, variable table, names and messages."""
+    from lumbar_fmu.checks import span
+
+    types = {"Real": "T_REAL", "Integer": "T_INTEGER", "Boolean": "T_BOOLEAN"}
+    caus = {"input": "C_INPUT", "parameter": "C_PARAMETER", "output": "C_OUTPUT"}
+    rows = []
+    for v in fmu.variables:
+        ranged = v.min is not None and v.max is not None and v.type != "Boolean"
+        flags = " | ".join(f for f, on in (("F_RANGE", ranged), ("F_CHECK", v.name in fmu.checked_inputs)) if on)
+        start = 0.0 if v.start is None else float(v.start)
+        rows.append(f"    {{{_c_string(v.name)}, {types[v.type]}, {caus[v.causality]}, {flags or 0}, "
+                    f"{_c_double(start)}, {_c_double(v.min if ranged else 0.0)}, "
+                    f"{_c_double(v.max if ranged else 0.0)}, "
+                    f"{_c_string(f' {v.unit}' if v.unit and v.unit != '1' else '')}, "
+                    f"{_c_string(span(v.min, v.max, v.unit or '') if ranged else '')}, "
+                    f"{_c_string(v.choices or '')}}},")
+    names = ",\n".join(f"    {_c_string(n)}" for n in fmu.names)
+    inputs = ", ".join(str(i) for i, v in enumerate(fmu.variables) if v.causality == "input")
+    msgs = "\n".join(f"    {{{code}, {_c_string(text)}}}," for code, text in sorted(fmu.messages.items()))
+    return f"""/* {fmu.model}: written by build/native_build.py; do not edit. */
+#define MODEL_IDENTIFIER_STRING {_c_string(fmu.model)}
+#define MODEL_GUID {_c_string(guid)}
+#define N_VARIABLES {len(fmu.variables)}
+#define N_STATE {fmu.n_state}
+#define N_WORK {fmu.n_work}
+#define N_MODEL_MAX {n_model}
+static const Variable VARIABLES[N_VARIABLES] = {{
+{chr(10).join(rows)}
+}};
+#define N_INPUTS {sum(v.causality == "input" for v in fmu.variables)}
+static const int INPUTS[N_INPUTS] = {{{inputs}}};
+static const char *const NAMES[] = {{
+{names}
+}};
+static const Message MESSAGES[] = {{
+{msgs}
+}};
+"""
+
+
+def link(platform: str, sources: list[Path], objects: list[Path], include: list[Path], out: Path,
+         defines: tuple[str, ...] = ()) -> None:
+    """Link a shared library for ``platform`` with ``python -m ziglang cc``."""
+    target, _ = PLATFORMS[platform]
+    cmd = [sys.executable, "-m", "ziglang", "cc", "-target", target, "-shared", "-O2", "-fvisibility=hidden",
+           "-std=c11", "-Wall", "-Wno-unused-command-line-argument"] + [f"-D{d}" for d in defines]
+    cmd += [f"-I{p}" for p in include] + [str(s) for s in sources] + [str(o) for o in objects]
+    cmd += ["-o", str(out)] + (["-lm", "-ldl", "-fPIC", "-Wl,--no-undefined"] if platform == "linux64" else [])
+    run = subprocess.run(cmd, capture_output=True, text=True, cwd=out.parent)
+    if run.returncode != 0:
+        raise BuildError(f"linking {out.name} for {platform} failed:\n{run.stderr[-4000:]}")
+
+
+def fmi_headers() -> Path:
+    """The FMI 2.0 headers (fmpy ships them)."""
+    import fmpy
+
+    path = Path(fmpy.__file__).parent / "c-code"
+    if not (path / "fmi2Functions.h").is_file():
+        raise BuildError(f"the FMI 2.0 headers are not in {path}")
+    return path
+
+
+def model_description(fmu: NativeFmu, guid: str, generation_tool: str) -> bytes:
+    """``modelDescription.xml`` of ``fmu`` (FMI 2.0 co-simulation)."""
+    from lumbar_fmu.fmi.variables import UNITS
+
+    root = ET.Element("fmiModelDescription", {
+        "fmiVersion": "2.0", "modelName": fmu.model, "guid": guid, "description": fmu.description,
+        "author": "lumbar-fmu developers", "generationTool": generation_tool,
+        "generationDateAndTime": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "variableNamingConvention": "structured", "numberOfEventIndicators": "0"})
+    ET.SubElement(root, "CoSimulation", {
+        "modelIdentifier": fmu.model, "needsExecutionTool": "false",
+        "canHandleVariableCommunicationStepSize": "true", "canInterpolateInputs": "false",
+        "maxOutputDerivativeOrder": "0", "canRunAsynchronuously": "false",
+        "canBeInstantiatedOnlyOncePerProcess": "false", "canNotUseMemoryManagementFunctions": "true",
+        "canGetAndSetFMUstate": "true", "canSerializeFMUstate": "true",
+        "providesDirectionalDerivative": "false"})
+    units = ET.SubElement(root, "UnitDefinitions")
+    for name in sorted({v.unit for v in fmu.variables if v.type == "Real" and v.unit}):
+        ET.SubElement(ET.SubElement(units, "Unit", {"name": name}), "BaseUnit",
+                      {k: str(e) for k, e in UNITS[name].items()})
+    ET.SubElement(root, "DefaultExperiment", {k: repr(float(v)) for k, v in fmu.default_experiment.items()})
+    mv = ET.SubElement(root, "ModelVariables")
+    outputs = []
+    for i, v in enumerate(fmu.variables):
+        attrs = {"name": v.name, "valueReference": str(i), "description": v.description,
+                 "causality": v.causality, "variability": v.variability}
+        if v.causality == "parameter":
+            attrs["initial"] = "exact"
+        sv = ET.SubElement(mv, "ScalarVariable", attrs)
+        t = {}
+        if v.type == "Real" and v.unit:
+            t["unit"] = v.unit
+        if v.min is not None and v.type != "Boolean":
+            t["min"] = repr(float(v.min)) if v.type == "Real" else str(int(v.min))
+        if v.max is not None and v.type != "Boolean":
+            t["max"] = repr(float(v.max)) if v.type == "Real" else str(int(v.max))
+        if v.causality != "output":
+            t["start"] = (repr(float(v.start)) if v.type == "Real" else
+                          str(int(v.start)) if v.type == "Integer" else str(bool(v.start)).lower())
+        else:
+            outputs.append(i + 1)
+        ET.SubElement(sv, v.type, t)
+    ms = ET.SubElement(root, "ModelStructure")
+    out_node = ET.SubElement(ms, "Outputs")
+    for i in outputs:  # outputs come from the state: no direct feedthrough of any input
+        ET.SubElement(out_node, "Unknown", {"index": str(i), "dependencies": ""})
+    init = ET.SubElement(ms, "InitialUnknowns")
+    for i in outputs:
+        ET.SubElement(init, "Unknown", {"index": str(i)})
+    return parseString(ET.tostring(root, "utf-8")).toprettyxml(indent="  ", encoding="UTF-8")
+
+
+def build_native(fmu: NativeFmu, out_dir: Path, progress=None, platforms=tuple(PLATFORMS),
+                 defines: tuple[str, ...] = ()) -> Path:
+    """Write ``<out_dir>/<model>.fmu`` for ``platforms``; returns its path. ``defines``: C macros
+    for the FMI layer (``LUMBAR_BENCH``: the benchmarks' timing entry)."""
+    import lumbar_fmu
+
+    say = progress or (lambda message: None)
+    key = source_hash()
+    objects, stubs, data = _compiled(fmu, key, say)
+    blob = data.read_bytes()
+    guid = "{" + str(uuid.uuid5(_NAMESPACE, f"{fmu.model}|{key}|{hashlib.sha256(blob).hexdigest()}")) + "}"
+    import numpy as np
+
+    from lumbar_fmu.fmi.native.memory import F_NMODEL
+
+    n_model = int(np.frombuffer(blob[:128], dtype="<f8")[F_NMODEL])
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix="lumbar_fmu_native_") as tmp:
+        tmp = Path(tmp)
+        (tmp / "model.h").write_text(model_header(fmu, guid, n_model), encoding="utf-8")
+        libs = {}
+        for platform in platforms:
+            say(f"{fmu.model}: linking {platform}")
+            lib = tmp / platform / (fmu.model + PLATFORMS[platform][1])
+            lib.parent.mkdir()
+            link(platform, [C_LAYER, stubs], objects[platform], [tmp, fmi_headers()], lib, defines)
+            libs[platform] = lib
+        fmu_path = out_dir / f"{fmu.model}.fmu"
+        part = fmu_path.with_suffix(".part")
+        # stored, not deflated: a host unzips the FMU at every load (fmpy: each simulate_fmu call),
+        # and inflating the two binaries took about as long as instantiating and initialising
+        with zipfile.ZipFile(part, "w", zipfile.ZIP_STORED) as z:
+            z.writestr("modelDescription.xml", model_description(
+                fmu, guid, f"lumbar-fmu {lumbar_fmu.__version__} (native: Numba ahead of time, C FMI 2.0 layer)"))
+            for platform, lib in libs.items():
+                z.write(lib, f"binaries/{platform}/{lib.name}")
+            z.writestr(f"resources/{fmu.model}.bin", blob)
+            z.write(C_LAYER, "sources/fmi2_native.c")
+            z.write(tmp / "model.h", "sources/model.h")
+        part.replace(fmu_path)
+    return fmu_path
+
+
+# -- the project's native FMUs ----------------------------------------------------------------------
+def lumbar_spine(description: str, default_experiment: dict) -> NativeFmu:
+    from lumbar_fmu.fmi.native import occupant_engine as engine
+    from lumbar_fmu.fmi.native import occupant_entries as entries
+    from lumbar_fmu.fmi.variables import lumbar_spine_variables
+    from lumbar_fmu.kernels.layout import JOINT_NAMES
+    from lumbar_fmu.solve.simulation import RANGE_MESSAGES
+
+    if tuple(engine.NAMES[engine.N_JOINT0:engine.N_JOINT0 + len(JOINT_NAMES)]) != tuple(JOINT_NAMES):
+        raise BuildError("the engine's joint names are not the kernels' joint order")
+    return NativeFmu("LumbarSpine", description, lumbar_spine_variables(), entries.entry_points,
+                     entries.NSTATE_FMU, entries.NWORK_FMU, ["subject", "muscles", "iap"],
+                     engine.occupant_variants, {**RANGE_MESSAGES, **engine.MESSAGES}, engine.NAMES,
+                     {"seat.ax"}, default_experiment)
+
+
+def seat(kind: str, description: str, default_experiment: dict) -> NativeFmu:
+    from lumbar_fmu.fmi.native import seat_engine as engine
+    from lumbar_fmu.fmi.native import seat_entries as entries
+    from lumbar_fmu.fmi.variables import MODEL_IDENTIFIERS, seat_variables
+
+    model = MODEL_IDENTIFIERS[kind]
+    return NativeFmu(model, description, seat_variables(kind), lambda: entries.entry_points(kind),
+                     entries.NSTATE_FMU, max(entries.NWORK_FMU, 1), [],
+                     lambda: [((), entries.model_data(kind))], engine.seat_messages(model), ("",),
+                     {"floor.az", "occupant.Fz"}, default_experiment)

@@ -1,0 +1,9 @@
+"""The native FMUs: the Numba kernels compiled ahead of time behind C entry points, linked with the
+project's own C FMI 2.0 layer (``build/native/``). No Python, NumPy or Numba at run time.
+
+- ``memory``: the layout of an instance's memory block and of the data file in the FMU's resources;
+- ``occupant_engine``, ``seat_engine``: what LumbarSpine.fmu and the seat FMUs compute, as Numba
+  functions on flat arrays (the same kernels the API runs);
+- ``entries``: their C entry points (``cfunc``), which carve the memory block into arrays;
+- ``objects``: the entry points as object code for linux64 and win64 (llvmlite).
+"""

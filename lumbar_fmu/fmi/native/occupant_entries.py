@@ -1,0 +1,162 @@
+"""The C entry points of the native LumbarSpine.fmu: Numba ``cfunc``s over the instance memory.
+
+- ``int32 engine_init(double *mem)``: static equilibrium and the state at rest for the parameters
+  in the values section, the outputs written; 0, or 1 with the reason in the message slot;
+- ``int32 engine_step(double *mem, double h)``: one communication step of ``h`` s; 0, 1 (input
+  refused, nothing done) or 2 (the state left the valid range), the outputs written.
+
+The memory is laid out by ``memory`` (the C layer allocates it); its model section holds one
+variant of ``occupant_engine.occupant_variants``. Value references are the variable table's
+indices (``variables.lumbar_spine_variables``).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import cfunc, njit, types
+
+from ...kernels.integrator import NSCRATCH, SCRATCH_DT
+from ...kernels.layout import (
+    IXS, NCP, NG, NIP, NJ, NJG, NJL, NMP, NOPT, NOUT, NQ, NSEAT, NST, NSTATE, NTI, NTS, NWORK,
+)
+from ...solve.tangent import jacobian_scratch
+from ..occupant import output_sources
+from ..variables import lumbar_spine_variables
+from .carve import head_of, indices, matrix, message_of, model_of, state_of, take, take2, values_of, \
+    vector, work_of
+from .occupant_engine import (
+    NSTATE_ENGINE, NV_HEADER, NX, V_CPS, V_DT, V_FREE, V_FREEIDX, V_HSTEP, V_IAP, V_IMASS, V_JG, V_JL,
+    V_LIM, V_MASS, V_MUS, V_NCPS, V_NFREE, V_NH, V_NSOLVE, V_NSTRANDS, V_NTIES, V_NTISSUE, V_OPT,
+    V_QREF, V_SOLVE, V_STRANDS, V_TARGETS, V_TIES, V_TISSUE, occupant_init, occupant_outputs,
+    occupant_step, ready_message,
+)
+
+#: the variables the engine reads, in the order K_* of ``occupant_engine`` (act.*: the first group)
+READS = ("subject", "activation", "gravity", "accelerometer_input", "act.", "seat.az", "seat.ax",
+         "T12L1.Fz", "iap.p")
+
+
+def value_references() -> np.ndarray:
+    """The value references of ``READS`` (an ``act.`` entry: the first act.* variable)."""
+    names = [v.name for v in lumbar_spine_variables()]
+    return np.array([names.index(r) if not r.endswith(".") else
+                     min(i for i, n in enumerate(names) if n.startswith(r)) for r in READS], dtype=np.int64)
+
+
+def output_table() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(value reference, OUT_KIND_*, index) of every output, for ``occupant_outputs``."""
+    names = [v.name for v in lumbar_spine_variables()]
+    rows = np.array([(names.index(n), kind, i) for n, (kind, i) in output_sources().items()], dtype=np.int64)
+    return rows[:, 0].copy(), rows[:, 1].copy(), rows[:, 2].copy()
+
+
+VR = value_references()
+OUT_VR, OUT_KIND, OUT_INDEX = output_table()
+NVALUES = len(lumbar_spine_variables())
+NSTATE_FMU = NSTATE_ENGINE
+#: the tangent's scratch for the largest static problem
+_JSCRATCH = jacobian_scratch(NX, NX)
+#: the Newton work of one static problem of up to NX unknowns: f, jac, x, dx
+_NEWTON = NX + NX * NX + NX + NX
+NWORK_FMU = (2 * _NEWTON + NJ * NJL + NIP + _JSCRATCH + 2 * NQ + (NSTATE - IXS) + NQ * NQ
+             + NQ + NSEAT + (NSTATE - IXS + NWORK) + NG + 2 + NOUT + NSCRATCH)
+
+
+@njit(inline="always")
+def _model(mp):
+    """The kernel arrays of the model section (layout V_* of ``occupant_engine``)."""
+    head = head_of(mp, NV_HEADER)
+    mass = vector(mp, head, V_MASS, NQ)
+    imass = vector(mp, head, V_IMASS, NQ)
+    jg = matrix(mp, head, V_JG, NJ, NJG)
+    jl = matrix(mp, head, V_JL, NJ, NJL)
+    ties = matrix(mp, head, V_TIES, int(head[V_NTIES]), NTI)
+    cps = matrix(mp, head, V_CPS, int(head[V_NCPS]), NCP)
+    opt = vector(mp, head, V_OPT, NOPT)
+    strands = matrix(mp, head, V_STRANDS, int(head[V_NSTRANDS]), NST)
+    mus = vector(mp, head, V_MUS, NMP)
+    tissue = matrix(mp, head, V_TISSUE, int(head[V_NTISSUE]), NTS)
+    iap = vector(mp, head, V_IAP, NIP)
+    return head, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap
+
+
+@njit
+def _init(p) -> int:
+    values = values_of(p)
+    msg = message_of(p)
+    state = state_of(p, NSTATE_FMU)
+    mp = model_of(p)
+    head, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap = _model(mp)
+    nfree, nsolve, n_h = int(head[V_NFREE]), int(head[V_NSOLVE]), int(head[V_NH])
+    q_ref = vector(mp, head, V_QREF, NQ)
+    free_mask = vector(mp, head, V_FREE, NQ)
+    free = indices(mp, head, V_FREEIDX, nfree)
+    solve = indices(mp, head, V_SOLVE, nsolve)
+    n = nsolve + n_h
+    lim = vector(mp, head, V_LIM, n + 1)
+    hstep = vector(mp, head, V_HSTEP, n + 1)
+    targets = vector(mp, head, V_TARGETS, 3 * NG)
+    dts = vector(mp, head, V_DT, 4)
+    w = work_of(p)
+    pos = 0
+    f_b, pos = take(w, pos, nfree + 1)
+    jac_b, pos = take2(w, pos, nfree + 1, n + 1)
+    x_b, pos = take(w, pos, n + 1)
+    dx_b, pos = take(w, pos, n + 1)
+    f_m, pos = take(w, pos, nfree)
+    jac_m, pos = take2(w, pos, nfree, n)
+    x_m, pos = take(w, pos, n)
+    dx_m, pos = take(w, pos, n)
+    jl_w, pos = take2(w, pos, NJ, NJL)
+    iap_w, pos = take(w, pos, NIP)
+    jscratch, pos = take(w, pos, _JSCRATCH)
+    q0, pos = take(w, pos, NQ)
+    q, pos = take(w, pos, NQ)
+    xs, pos = take(w, pos, NSTATE - IXS)
+    kmat, pos = take2(w, pos, nfree, nfree)
+    hk, pos = take(w, pos, NQ)
+    start_work, pos = take(w, pos, NSEAT + NSTATE - IXS + NWORK)
+    goal, pos = take(w, pos, NG)
+    status = occupant_init(values, msg, state, head, mass, imass, jg, jl, ties, cps, opt, strands, mus,
+                           tissue, iap, q_ref, free_mask, free, solve, lim, hstep, targets, dts, VR, f_b,
+                           jac_b, x_b, dx_b, f_m, jac_m, x_m, dx_m, jl_w, iap_w, jscratch, q0, q, xs, kmat,
+                           hk, start_work, goal)
+    if status == 0:
+        _, _, scratch = _step_work(w)
+        scratch[SCRATCH_DT] = np.nan  # the step's factors belong to the model solved now
+        occupant_outputs(values, state, head, OUT_VR, OUT_KIND, OUT_INDEX)
+        ready_message(values, msg, state, head, VR)
+    return status
+
+
+@njit(inline="always")
+def _step_work(w):
+    """The step's work: the held input (1, 2), no record rows, the integrator's scratch (kept from
+    step to step: it holds the factors of the step size)."""
+    ain, pos = take2(w, 0, 1, 2)
+    rec, pos = take2(w, pos, 0, NOUT)
+    scratch, pos = take(w, pos, NSCRATCH)
+    return ain, rec, scratch
+
+
+@njit
+def _step(p, h: float) -> int:
+    values = values_of(p)
+    msg = message_of(p)
+    state = state_of(p, NSTATE_FMU)
+    head, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap = _model(model_of(p))
+    ain, rec, scratch = _step_work(work_of(p))
+    status = occupant_step(values, msg, state, head, h, mass, imass, jg, jl, ties, cps, opt, strands, mus,
+                           tissue, iap, VR, ain, rec, scratch)
+    if status != 1:
+        occupant_outputs(values, state, head, OUT_VR, OUT_KIND, OUT_INDEX)
+    return status
+
+
+_MEM = types.CPointer(types.float64)
+
+
+def entry_points() -> dict[str, object]:
+    """The compiled ``cfunc``s by C name (compiling them takes a few seconds)."""
+    init = cfunc(types.int32(_MEM), error_model="numpy")(_init.py_func)
+    step = cfunc(types.int32(_MEM, types.float64), error_model="numpy")(_step.py_func)
+    return {"engine_init": init, "engine_step": step}

@@ -1,0 +1,101 @@
+"""The tests' plain C FMI host (``native/host.c``): compiled with ``python -m ziglang cc`` for
+Linux and Windows, run on an FMU's binary in a process with an empty environment (``env -i``), the
+Windows one under wine."""
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import uuid
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+
+HOST_C = Path(__file__).parent / "native" / "host.c"
+TARGETS = {"linux64": ("x86_64-linux-gnu.2.17", "host", ".so"),
+           "win64": ("x86_64-windows-gnu", "host.exe", ".dll")}
+
+
+def fmi_headers() -> Path:
+    import fmpy
+
+    return Path(fmpy.__file__).parent / "c-code"
+
+
+def compile_host(platform: str, out_dir: Path) -> Path:
+    """The host program for ``platform`` in ``out_dir``."""
+    target, name, _ = TARGETS[platform]
+    out = Path(out_dir) / name
+    cmd = [sys.executable, "-m", "ziglang", "cc", "-target", target, "-O2", "-std=c11", f"-I{fmi_headers()}",
+           str(HOST_C), "-o", str(out)]
+    if platform == "linux64":
+        cmd += ["-ldl", "-lm", "-D_POSIX_C_SOURCE=200809L"]
+    subprocess.run(cmd, check=True, capture_output=True, cwd=out_dir)
+    return out
+
+
+def wine() -> str | None:
+    """The wine launcher, if installed."""
+    return shutil.which("wine") or shutil.which("wine64")
+
+
+@dataclass
+class Unzipped:
+    root: Path
+    model: str
+    guid: str
+    vr: dict[str, int]
+
+    def library(self, platform: str) -> Path:
+        return self.root / "binaries" / platform / (self.model + TARGETS[platform][2])
+
+    @property
+    def resources_uri(self) -> str:
+        return (self.root / "resources").as_uri()
+
+
+def unzip(fmu: Path, dest: Path) -> Unzipped:
+    from fmpy import read_model_description
+
+    md = read_model_description(str(fmu))
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(dest)
+    return Unzipped(Path(dest), md.coSimulation.modelIdentifier, md.guid,
+                    {v.name: v.valueReference for v in md.modelVariables})
+
+
+@dataclass
+class HostRun:
+    returncode: int
+    lines: list[str]
+    stderr: str
+
+    def calls(self, name: str) -> list[list[str]]:
+        """The result lines of the calls named ``name`` (their fields after the name)."""
+        return [ln.split()[1:] for ln in self.lines if ln.split()[:1] == [name]]
+
+    def statuses(self, name: str) -> list[int]:
+        return [int(f[0]) for f in self.calls(name)]
+
+    @property
+    def log(self) -> list[str]:
+        return [ln for ln in self.lines if ln.startswith("LOG ")]
+
+    def outputs(self) -> list[tuple[float, float]]:
+        return [(float(t), float(v)) for t, v in self.calls("out")]
+
+
+def run_host(host: Path, library: Path, script: list[str], tmp: Path, timeout: float = 300) -> HostRun:
+    """Play ``script`` (lines of host.c's commands) on ``library`` in a process with an empty
+    environment (the Windows host under wine, which gets only what wine itself needs)."""
+    path = Path(tmp) / f"script-{uuid.uuid4().hex}.txt"
+    path.write_text("\n".join(script) + "\n", encoding="utf-8")
+    if host.suffix == ".exe":
+        env = {"WINEDEBUG": "-all", "HOME": str(tmp), "WINEPREFIX": str(Path(tmp) / "wineprefix"),
+               "PATH": "/usr/bin:/bin"}
+        cmd = [wine(), str(host), str(library), str(path)]
+    else:
+        env = {}
+        cmd = ["/usr/bin/env", "-i", str(host), str(library), str(path)]
+    r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=timeout, cwd=tmp)
+    return HostRun(r.returncode, r.stdout.splitlines(), r.stderr)
