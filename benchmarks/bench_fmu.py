@@ -1,4 +1,5 @@
-"""FMU benchmark: fmpy wall time, per-doStep overhead, first instantiation cold and warm.
+"""pythonfmu-backend FMU benchmark: fmpy wall time, per-doStep overhead, first instantiation cold
+and warm (the native FMUs: bench_native.py).
 
 Run: python benchmarks/bench_fmu.py [--fmu PATH]
 - fmpy simulate_fmu of 300 ms at 1 ms and 0.1 ms communication steps (full model, M50);
@@ -53,7 +54,7 @@ def main() -> None:
     from lumbar_fmu.fmi.fmpy_run import simulate_pulse
 
     tmp = Path(tempfile.mkdtemp(prefix="bench_fmu_"))
-    fmu = Path(a.fmu) if a.fmu else build_lumbar_spine(tmp)
+    fmu = Path(a.fmu) if a.fmu else build_lumbar_spine(tmp, backend="pythonfmu")
     pulse = "halfsine:10g:100ms"
     simulate_pulse(fmu, pulse, stop_time=0.01)  # warm the process
     print(f"LumbarSpine.fmu (defaults: M50, relaxed, muscles and IAP on), pulse {pulse}, 300 ms simulated")

@@ -224,14 +224,27 @@ def _validated(fmu: Path) -> Path:
     return fmu
 
 
+def _seat_description(kind: str) -> tuple[str, dict]:
+    from lumbar_fmu.fmi.structure import COSIM_STEP
+
+    return (f"{kind} seat: floor acceleration and occupant force in, seat-pan motion out",
+            {"startTime": 0.0, "stopTime": 0.3, "stepSize": COSIM_STEP})
+
+
+def native_spec(name: str):
+    """What native_build needs to build ``name`` (``LumbarSpine`` or a seat kind)."""
+    nb = _native()
+    if name == "LumbarSpine":
+        return nb.lumbar_spine(LUMBAR_SPINE_DESCRIPTION, LUMBAR_SPINE_EXPERIMENT)
+    return nb.seat(name, *_seat_description(name))
+
+
 def build_lumbar_spine(out_dir, backend: str = "native", progress=None) -> Path:
     """Write ``LumbarSpine.fmu`` into ``out_dir`` with ``backend`` (``BACKENDS``)."""
     from lumbar_fmu.fmi.variables import lumbar_spine_variables
 
     if check_backend(backend) == "native":
-        nb = _native()
-        return _validated(nb.build_native(nb.lumbar_spine(LUMBAR_SPINE_DESCRIPTION, LUMBAR_SPINE_EXPERIMENT),
-                                          Path(out_dir), progress))
+        return _validated(_native().build_native(native_spec("LumbarSpine"), Path(out_dir), progress))
     return build_fmu("LumbarSpine", LUMBAR_SPINE_DESCRIPTION, ("lumbar_fmu.fmi.occupant", "OccupantFmuCore",
                                                                "OccupantFmuCore"),
                      Path(out_dir), lumbar_spine_variables(), LUMBAR_SPINE_EXPERIMENT)
@@ -239,17 +252,51 @@ def build_lumbar_spine(out_dir, backend: str = "native", progress=None) -> Path:
 
 def build_seat(kind: str, out_dir, backend: str = "native", progress=None) -> Path:
     """Write the seat FMU of ``kind`` (``lumbar_fmu.fmi.variables.MODEL_IDENTIFIERS``) into ``out_dir``."""
-    from lumbar_fmu.fmi.structure import COSIM_STEP
     from lumbar_fmu.fmi.variables import MODEL_IDENTIFIERS, seat_variables
 
-    description = f"{kind} seat: floor acceleration and occupant force in, seat-pan motion out"
-    experiment = {"startTime": 0.0, "stopTime": 0.3, "stepSize": COSIM_STEP}
     if check_backend(backend) == "native":
-        nb = _native()
-        return _validated(nb.build_native(nb.seat(kind, description, experiment), Path(out_dir), progress))
+        return _validated(_native().build_native(native_spec(kind), Path(out_dir), progress))
+    description, experiment = _seat_description(kind)
     return build_fmu(MODEL_IDENTIFIERS[kind], description, ("lumbar_fmu.fmi.seat", "seat_core",
                                                             f"seat_core({kind!r})"),
                      Path(out_dir), seat_variables(kind), experiment)
+
+
+def prepare_native(jobs: list[tuple[str, str]]) -> None:
+    """Fill the native build's cache: ``jobs`` of (``LumbarSpine`` or a seat kind, ``objects`` or
+    ``data``). ``build_all`` runs this in a second process beside the LumbarSpine engine's compile."""
+    nb = _native()
+    key = nb.source_hash()
+    for name, part in jobs:
+        make = nb.engine_objects if part == "objects" else nb.model_data
+        make(native_spec(name), key, lambda message: None)
+
+
+def _prepare_native_in_parallel(say) -> None:
+    """Compile the LumbarSpine engine here while a second process makes everything else the native
+    build caches (the seat engines, the model data): two cores, about half the time of a cold build."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from seats.parameters import KINDS
+
+    nb = _native()
+    key = nb.source_hash()
+    jobs = [("LumbarSpine", "data")] + [(k, part) for k in KINDS for part in ("objects", "data")]
+    if all(nb.is_cached(native_spec(name), key, part) for name, part in jobs + [("LumbarSpine", "objects")]):
+        return
+    say("the engines and the model data, in two processes (once per version, then cached)")
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
+        side = pool.submit(_prepare_entry(), jobs)
+        nb.engine_objects(native_spec("LumbarSpine"), key, say)
+        side.result()
+
+
+def _prepare_entry():
+    """``prepare_native`` as a spawned process can import it (this module is loaded by path)."""
+    from lumbar_fmu.fmi import build
+
+    return build.prepare_native
 
 
 def build_all(out_dir, progress=None, backend: str = "native") -> list[Path]:
@@ -264,7 +311,8 @@ def build_all(out_dir, progress=None, backend: str = "native") -> list[Path]:
 
     say = progress or (lambda message: None)
     out_dir = Path(out_dir)
-    check_backend(backend)
+    if check_backend(backend) == "native":
+        _prepare_native_in_parallel(say)
     say(f"LumbarSpine.fmu ({backend})")
     paths = [build_lumbar_spine(out_dir, backend, progress)]
     for k in KINDS:

@@ -83,38 +83,52 @@ def cache_folder() -> Path:
     return Path(base) / "native"
 
 
-def _compiled(fmu: NativeFmu, key: str, say) -> tuple[dict[str, list[Path]], Path, Path]:
-    """The objects per platform, the stubs' C source and the data file of ``fmu``, from the cache
-    or made now."""
-    from lumbar_fmu.fmi.native.memory import data_file
+def is_cached(fmu: NativeFmu, key: str, part: str) -> bool:
+    """Whether the cache holds ``part`` (``objects`` or ``data``) of ``fmu`` for sources ``key``."""
+    folder = cache_folder() / key / fmu.model
+    return (folder / ("objects-complete" if part == "objects" else f"{fmu.model}.bin")).is_file()
+
+
+def engine_objects(fmu: NativeFmu, key: str, say) -> tuple[dict[str, list[Path]], Path]:
+    """The engine's objects per platform and the stubs' C source, from the cache or compiled now."""
     from lumbar_fmu.fmi.native.objects import TRIPLES, data_symbols, emit_objects, stub_source
 
     folder = cache_folder() / key / fmu.model
-    done = folder / "complete"
     objects = {p: [folder / f"{p}-{i}.o" for i in range(2)] for p in TRIPLES}
-    stubs, data = folder / "stubs.c", folder / f"{fmu.model}.bin"
+    stubs, done = folder / "stubs.c", folder / "objects-complete"
     if done.is_file():
-        return objects, stubs, data
+        return objects, stubs
     folder.mkdir(parents=True, exist_ok=True)
     say(f"{fmu.model}: compiling the engine for {', '.join(TRIPLES)} (Numba, then llvmlite; once per "
         "version, then cached)")
     entries = fmu.entries()
     external = set()
     for platform in TRIPLES:
-        objs, ext = emit_objects(entries, platform)
+        blobs, ext = emit_objects(entries, platform)
         external |= ext
-        objects[platform] = []
-        for i, blob in enumerate(objs):
-            path = folder / f"{platform}-{i}.o"
+        for path, blob in zip(objects[platform], blobs, strict=True):
             path.write_bytes(blob)
-            objects[platform].append(path)
     stubs.write_text(stub_source(external, data_symbols(entries)), encoding="utf-8")
+    done.write_text(key, encoding="utf-8")
+    return objects, stubs
+
+
+def model_data(fmu: NativeFmu, key: str, say) -> Path:
+    """The FMU's data file (every variant), from the cache or made now."""
+    from lumbar_fmu.fmi.native.memory import data_file
+
+    folder = cache_folder() / key / fmu.model
+    data = folder / f"{fmu.model}.bin"
+    if data.is_file():
+        return data
+    folder.mkdir(parents=True, exist_ok=True)
     say(f"{fmu.model}: model data")
     names = [v.name for v in fmu.variables]
-    data.write_bytes(data_file(len(names), fmu.n_state, fmu.n_work, [names.index(s) for s in fmu.selectors],
+    part = data.with_suffix(".part")
+    part.write_bytes(data_file(len(names), fmu.n_state, fmu.n_work, [names.index(s) for s in fmu.selectors],
                                fmu.variants()))
-    done.write_text(key, encoding="utf-8")
-    return objects, stubs, data
+    part.replace(data)
+    return data
 
 
 def _c_string(s: str) -> str:
@@ -249,7 +263,8 @@ def build_native(fmu: NativeFmu, out_dir: Path, progress=None, platforms=tuple(P
 
     say = progress or (lambda message: None)
     key = source_hash()
-    objects, stubs, data = _compiled(fmu, key, say)
+    objects, stubs = engine_objects(fmu, key, say)
+    data = model_data(fmu, key, say)
     blob = data.read_bytes()
     guid = "{" + str(uuid.uuid5(_NAMESPACE, f"{fmu.model}|{key}|{hashlib.sha256(blob).hexdigest()}")) + "}"
     import numpy as np

@@ -48,6 +48,12 @@ def build_lumbar_spine(out_dir: "str | Path" = ".", backend: str = "native",
     return _module().build_lumbar_spine(out_dir, backend, progress)
 
 
+def prepare_native(jobs: list[tuple[str, str]]) -> None:
+    """Fill the native build's cache (``build/fmu_build.py``; ``build_all`` runs it in a second
+    process)."""
+    _module().prepare_native(jobs)
+
+
 def build_seat(kind: str, out_dir: "str | Path" = ".", backend: str = "native") -> Path:
     """Write the seat FMU of ``kind`` into ``out_dir``."""
     return _module().build_seat(kind, out_dir, backend)

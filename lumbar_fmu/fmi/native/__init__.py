@@ -4,6 +4,9 @@ project's own C FMI 2.0 layer (``build/native/``). No Python, NumPy or Numba at 
 - ``memory``: the layout of an instance's memory block and of the data file in the FMU's resources;
 - ``occupant_engine``, ``seat_engine``: what LumbarSpine.fmu and the seat FMUs compute, as Numba
   functions on flat arrays (the same kernels the API runs);
-- ``entries``: their C entry points (``cfunc``), which carve the memory block into arrays;
+- ``occupant_entries``, ``seat_entries``: their C entry points (``cfunc``s ``engine_init`` and
+  ``engine_step``), which carve the memory block into arrays (``carve``, ``pointer``);
 - ``objects``: the entry points as object code for linux64 and win64 (llvmlite).
+
+``build/native_build.py`` compiles and links them into the FMUs' binaries.
 """

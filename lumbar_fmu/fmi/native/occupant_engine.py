@@ -147,7 +147,7 @@ def _occupant_init(values: np.ndarray, msg: np.ndarray, state: np.ndarray, head:
                   iap_w: np.ndarray, jscratch: np.ndarray, q0: np.ndarray, q: np.ndarray,
                   xs: np.ndarray, kmat: np.ndarray, hk: np.ndarray, start_work: np.ndarray,
                   goal: np.ndarray, k_strands, k_mus, k_tissue, k_iap) -> int:
-    """``occupant_init`` with the kernels' optional arrays given (None for the bare spine)."""
+    """``occupant_init`` with the arrays the kernels take for the strands, muscles, tissue and IAP."""
     n_h = int(head[V_NH])
     n = solve.size + n_h
     g = values[vr[K_GRAVITY]]
@@ -245,15 +245,12 @@ def occupant_init(values: np.ndarray, msg: np.ndarray, state: np.ndarray, head: 
                   goal: np.ndarray) -> int:
     """Static equilibrium and the state at rest for the parameters in ``values``; 0, or 1 with
     an error in ``msg``. ``vr``: the value references (VR_* of ``entries``)."""
-    if head[V_FULL] != 0.0:
-        return _occupant_init(values, msg, state, head, mass, imass, jg, jl, ties, cps, opt, strands, mus,
-                              tissue, iap, q_ref, free_mask, free, solve, lim, hstep, targets, dts, vr,
-                              f_b, jac_b, x_b, dx_b, f_m, jac_m, x_m, dx_m, jl_w, iap_w, jscratch, q0, q,
-                              xs, kmat, hk, start_work, goal, strands, mus, tissue, iap)
-    return _occupant_init(values, msg, state, head, mass, imass, jg, jl, ties, cps, opt, strands, mus,
-                          tissue, iap, q_ref, free_mask, free, solve, lim, hstep, targets, dts, vr, f_b,
-                          jac_b, x_b, dx_b, f_m, jac_m, x_m, dx_m, jl_w, iap_w, jscratch, q0, q, xs, kmat,
-                          hk, start_work, goal, None, None, None, None)
+    # the bare spine too runs the kernels' full path, with no strand and no tissue and the IAP off
+    # (the same numbers as their bare path: nothing is added), so one compiled path serves all
+    return _occupant_init(values, msg, state, head, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue,
+                          iap, q_ref, free_mask, free, solve, lim, hstep, targets, dts, vr, f_b, jac_b, x_b,
+                          dx_b, f_m, jac_m, x_m, dx_m, jl_w, iap_w, jscratch, q0, q, xs, kmat, hk, start_work,
+                          goal, strands, mus, tissue, iap)
 
 
 @njit(cache=True)
@@ -279,16 +276,11 @@ def occupant_step(values: np.ndarray, msg: np.ndarray, state: np.ndarray, head: 
     acc = state[S_ACC:S_ACC + NQ]
     out = state[S_OUT:S_OUT + NOUT]
     t = state[S_T]
-    full = head[V_FULL] != 0.0
-    if full:
-        status = advance_with(y, track, acc, out, t, h / n, n, ain, mass, imass, jg, jl, ties, cps, opt,
-                              strands, mus, tissue, iap, None, C.DRI_OMEGA, C.DRI_ZETA, rec, 1, scratch)
-    else:
-        status = advance_with(y, track, acc, out, t, h / n, n, ain, mass, imass, jg, jl, ties, cps, opt,
-                              None, None, None, None, None, C.DRI_OMEGA, C.DRI_ZETA, rec, 1, scratch)
+    status = advance_with(y, track, acc, out, t, h / n, n, ain, mass, imass, jg, jl, ties, cps, opt, strands,
+                          mus, tissue, iap, None, C.DRI_OMEGA, C.DRI_ZETA, rec, 1, scratch)
     if status:
         state[S_T] = t + status * (h / n)
-        why, joint, value = range_reason(out, y[IQ:IQ + NQ], opt, full)
+        why, joint, value = range_reason(out, y[IQ:IQ + NQ], opt, True)
         if joint >= 0:  # the joint's name, then the deformation in mm (solve.simulation.range_message)
             message(msg, why, LEVEL_ERROR, state[S_T], status, N_JOINT0 + joint, abs(value) * 1e3)
         else:
