@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import os
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -40,12 +41,18 @@ def main() -> None:
     from lumbar_fmu.fmi.fmpy_run import simulate_pulse
 
     tmp = Path(tempfile.mkdtemp(prefix="bench_native_"))
+    # cold: a new process with empty Numba and object caches (a fresh install's first build)
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp / "numba"), LUMBAR_FMU_CACHE=str(tmp / "cold_cache"))
+    t = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "lumbar_fmu", "build", "--out", str(tmp / "cold"), "--json"], env=env,
+                   check=True, capture_output=True)
+    cold = time.perf_counter() - t
     os.environ["LUMBAR_FMU_CACHE"] = str(tmp / "cache")
-    cold, _ = timed(lambda: build_all(tmp / "cold"))
+    numba_warm, _ = timed(lambda: build_all(tmp / "numba_warm"))
     warm, _ = timed(lambda: build_all(tmp / "fmus"))
     print(f"lumbar-fmu build, every FMU (5 FMUs x linux64 + win64, OSP structures, 4 nested FMUs): "
-          f"{cold:.1f} s with an empty object cache (engines compiled; Numba's own cache as found), "
-          f"{warm:.1f} s with it filled; target <= 60 s")
+          f"{cold:.1f} s cold (empty Numba and object caches), {numba_warm:.1f} s with Numba's cache filled, "
+          f"{warm:.1f} s with the compiled engines cached too; target <= 60 s")
     fmus = tmp / "fmus"
     py = tmp / "pythonfmu"
     build_lumbar_spine(py, backend="pythonfmu")
@@ -64,9 +71,9 @@ def main() -> None:
     az = u.vr["seat.az"]
     for h in (1e-3, 1e-4):
         n = int(round(0.3 / h))
-        r = run_host(host, u.library("linux64"), init + [f"bench {az} {h!r} {n}"], tmp)
-        per = float(r.calls("bench")[0][0])
-        print(f"C host, full model, 300 ms at {h * 1e3:g} ms: {per * 1e6:.2f} us per doStep, "
+        runs = [run_host(host, u.library("linux64"), init + [f"bench {az} {h!r} {n}"], tmp) for _ in range(5)]
+        per = min(float(r.calls("bench")[0][0]) for r in runs)
+        print(f"C host, full model, 300 ms at {h * 1e3:g} ms (best of 5): {per * 1e6:.2f} us per doStep, "
               f"{h / per:.0f}x real time; target >= 50x")
     # the FMI layer's own cost: the same steps through fmi2SetReal + fmi2DoStep and straight into the
     # engine, timed in C in one process (a copy of the binary built with LUMBAR_BENCH)
@@ -83,7 +90,7 @@ def main() -> None:
     for h in (50e-6, 1e-4, 1e-3):
         n = int(round(0.3 / h))
         per = {}
-        for engine_only in (1, 0, 1, 0):
+        for engine_only in (1, 0) * 4:
             f = FMU2Slave(guid=ub.guid, unzipDirectory=str(ub.root), modelIdentifier="LumbarSpine", instanceName="b")
             f.instantiate()
             f.setupExperiment(startTime=0.0)
