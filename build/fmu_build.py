@@ -244,6 +244,7 @@ def build_lumbar_spine(out_dir, backend: str = "native", progress=None) -> Path:
     from lumbar_fmu.fmi.variables import lumbar_spine_variables
 
     if check_backend(backend) == "native":
+        _prepare_native_in_parallel(progress or (lambda message: None), seats=())
         return _validated(_native().build_native(native_spec("LumbarSpine"), Path(out_dir), progress))
     return build_fmu("LumbarSpine", LUMBAR_SPINE_DESCRIPTION, ("lumbar_fmu.fmi.occupant", "OccupantFmuCore",
                                                                "OccupantFmuCore"),
@@ -264,27 +265,31 @@ def build_seat(kind: str, out_dir, backend: str = "native", progress=None) -> Pa
 
 def prepare_native(jobs: list[tuple[str, str]]) -> None:
     """Fill the native build's cache: ``jobs`` of (``LumbarSpine`` or a seat kind, ``objects`` or
-    ``data``). ``build_all`` runs this in a second process beside the LumbarSpine engine's compile."""
+    ``data``; or ``linker``: zig's C runtimes). ``build_all`` runs this in a second process beside the
+    LumbarSpine engine's compile."""
     nb = _native()
     key = nb.source_hash()
     for name, part in jobs:
+        if part == "linker":
+            nb.warm_linker()
+            continue
         make = nb.engine_objects if part == "objects" else nb.model_data
         make(native_spec(name), key, lambda message: None)
 
 
-def _prepare_native_in_parallel(say) -> None:
-    """Compile the LumbarSpine engine here while a second process makes everything else the native
-    build caches (the seat engines, the model data): two cores, about half the time of a cold build."""
+def _prepare_native_in_parallel(say, seats: tuple[str, ...]) -> None:
+    """Compile the LumbarSpine engine here while a second process makes the rest of what the native
+    build caches (LumbarSpine's model data, the engines and data of ``seats``): two cores, about
+    half the time of a cold build."""
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
 
-    from seats.parameters import KINDS
-
     nb = _native()
     key = nb.source_hash()
-    jobs = [("LumbarSpine", "data")] + [(k, part) for k in KINDS for part in ("objects", "data")]
+    jobs = [("LumbarSpine", "data")] + [(k, part) for k in seats for part in ("objects", "data")]
     if all(nb.is_cached(native_spec(name), key, part) for name, part in jobs + [("LumbarSpine", "objects")]):
         return
+    jobs = [("zig", "linker")] + jobs
     say("the engines and the model data, in two processes (once per version, then cached)")
     with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
         side = pool.submit(_prepare_entry(), jobs)
@@ -312,7 +317,7 @@ def build_all(out_dir, progress=None, backend: str = "native") -> list[Path]:
     say = progress or (lambda message: None)
     out_dir = Path(out_dir)
     if check_backend(backend) == "native":
-        _prepare_native_in_parallel(say)
+        _prepare_native_in_parallel(say, KINDS)
     say(f"LumbarSpine.fmu ({backend})")
     paths = [build_lumbar_spine(out_dir, backend, progress)]
     for k in KINDS:

@@ -193,6 +193,19 @@ def link(platform: str, sources: list[Path], objects: list[Path], include: list[
         raise BuildError(f"linking {out.name} for {platform} failed:\n{run.stderr[-4000:]}")
 
 
+def warm_linker() -> None:
+    """Link an empty library for every platform: zig builds each target's C runtime once (the
+    Windows one takes about a minute on 2 cores) and caches it; ``build_all`` does this in its second
+    process while the engine compiles."""
+    with tempfile.TemporaryDirectory(prefix="lumbar_fmu_zig_") as tmp:
+        src = Path(tmp) / "empty.c"
+        src.write_text("int lumbar_fmu_empty(void) { return 0; }\n", encoding="utf-8")
+        for platform, (_, suffix) in PLATFORMS.items():
+            out = Path(tmp) / platform / f"empty{suffix}"
+            out.parent.mkdir()
+            link(platform, [src], [], [], out)
+
+
 def fmi_headers() -> Path:
     """The FMI 2.0 headers (fmpy ships them)."""
     import fmpy

@@ -136,7 +136,7 @@ def _solve(x: np.ndarray, lim: np.ndarray, hstep: np.ndarray, q0: np.ndarray, so
 
 
 @njit(cache=True)
-def _occupant_init(values: np.ndarray, msg: np.ndarray, state: np.ndarray, head: np.ndarray,
+def occupant_init(values: np.ndarray, msg: np.ndarray, state: np.ndarray, head: np.ndarray,
                   mass: np.ndarray, imass: np.ndarray, jg: np.ndarray, jl: np.ndarray, ties: np.ndarray,
                   cps: np.ndarray, opt: np.ndarray, strands: np.ndarray, mus: np.ndarray,
                   tissue: np.ndarray, iap: np.ndarray, q_ref: np.ndarray, free_mask: np.ndarray,
@@ -146,8 +146,11 @@ def _occupant_init(values: np.ndarray, msg: np.ndarray, state: np.ndarray, head:
                   jac_m: np.ndarray, x_m: np.ndarray, dx_m: np.ndarray, jl_w: np.ndarray,
                   iap_w: np.ndarray, jscratch: np.ndarray, q0: np.ndarray, q: np.ndarray,
                   xs: np.ndarray, kmat: np.ndarray, hk: np.ndarray, start_work: np.ndarray,
-                  goal: np.ndarray, k_strands, k_mus, k_tissue, k_iap) -> int:
-    """``occupant_init`` with the arrays the kernels take for the strands, muscles, tissue and IAP."""
+                  goal: np.ndarray) -> int:
+    """Static equilibrium and the state at rest for the parameters in ``values``; 0, or 1 with
+    an error in ``msg``. ``vr``: the value references (VR_* of ``entries``)."""
+    # the bare spine too runs the kernels' full path, with no strand and no tissue and the IAP off
+    # (the same numbers as their bare path: nothing is added), so one compiled path serves all
     n_h = int(head[V_NH])
     n = solve.size + n_h
     g = values[vr[K_GRAVITY]]
@@ -175,8 +178,8 @@ def _occupant_init(values: np.ndarray, msg: np.ndarray, state: np.ndarray, head:
             mus[MP_U + i] = 0.0
         rest_extras(xs, mus[MP_U:MP_U + NG], q0, tissue, seat_state)
         res = _solve(x_b, lim, hstep, q0, solve, n_h, True, iap[IP_PREF], iap[IP_VREF], v_scale, xs,
-                     seat_state, free, mass, imass, jg, jl, ties, cps, opt, k_strands,
-                     k_mus, k_tissue, iap, f_b, jac_b, jl_w, iap_w, jscratch, dx_b)
+                     seat_state, free, mass, imass, jg, jl, ties, cps, opt, strands,
+                     mus, tissue, iap, f_b, jac_b, jl_w, iap_w, jscratch, dx_b)
         if not res < TOL:
             message(msg, M_EQUILIBRIUM, LEVEL_ERROR, res, g)
             return 1
@@ -185,8 +188,8 @@ def _occupant_init(values: np.ndarray, msg: np.ndarray, state: np.ndarray, head:
         mus[MP_U + i] = goal[i]
     rest_extras(xs, goal, q0, tissue, seat_state)
     res = _solve(x_m, lim[:n], hstep[:n], q0, solve, n_h, False, 0.0, iap[IP_VREF], v_scale, xs,
-                 seat_state, free, mass, imass, jg, jl, ties, cps, opt, k_strands,
-                 k_mus, k_tissue, iap, f_m, jac_m, jl_w, iap_w, jscratch,
+                 seat_state, free, mass, imass, jg, jl, ties, cps, opt, strands,
+                 mus, tissue, iap, f_m, jac_m, jl_w, iap_w, jscratch,
                  dx_m)
     if not res < TOL:
         message(msg, M_EQUILIBRIUM, LEVEL_ERROR, res, g)
@@ -207,8 +210,8 @@ def _occupant_init(values: np.ndarray, msg: np.ndarray, state: np.ndarray, head:
         kx[i] = q[free[i]]
     kf = f_m[:nf]
     residual_and_jacobian_into(kx, hk[:nf], q, free, 0, False, False, 0.0, 0.0, 0.0, xs, seat_state,
-                               free, mass, imass, jg, jl, ties, cps, opt, k_strands,
-                               k_mus, k_tissue, iap, None, kf, kmat,
+                               free, mass, imass, jg, jl, ties, cps, opt, strands,
+                               mus, tissue, iap, None, kf, kmat,
                                jl_w, iap_w, jscratch)
     for i in range(nf):
         for j in range(nf):
@@ -221,36 +224,14 @@ def _occupant_init(values: np.ndarray, msg: np.ndarray, state: np.ndarray, head:
     track = state[S_TRACK:S_TRACK + NTRACK]
     acc = state[S_ACC:S_ACC + NQ]
     out = state[S_OUT:S_OUT + NOUT]
-    start_state(y, track, acc, out, q, goal, seat_state, mass, imass, jg, jl, ties, cps, opt, k_strands,
-                k_mus, k_tissue, k_iap, None, start_work[NSEAT:])
+    start_state(y, track, acc, out, q, goal, seat_state, mass, imass, jg, jl, ties, cps, opt, strands,
+                mus, tissue, iap, None, start_work[NSEAT:])
     state[S_T] = 0.0
     state[S_RISK_AT] = math.nan
     state[S_DT] = dts[code]
     state[S_INVALID] = 0.0
     state[S_ACTIVATION] = code
     return 0
-
-
-@njit(cache=True)
-def occupant_init(values: np.ndarray, msg: np.ndarray, state: np.ndarray, head: np.ndarray,
-                  mass: np.ndarray, imass: np.ndarray, jg: np.ndarray, jl: np.ndarray, ties: np.ndarray,
-                  cps: np.ndarray, opt: np.ndarray, strands: np.ndarray, mus: np.ndarray,
-                  tissue: np.ndarray, iap: np.ndarray, q_ref: np.ndarray, free_mask: np.ndarray,
-                  free: np.ndarray, solve: np.ndarray, lim: np.ndarray, hstep: np.ndarray,
-                  targets: np.ndarray, dts: np.ndarray, vr: np.ndarray, f_b: np.ndarray,
-                  jac_b: np.ndarray, x_b: np.ndarray, dx_b: np.ndarray, f_m: np.ndarray,
-                  jac_m: np.ndarray, x_m: np.ndarray, dx_m: np.ndarray, jl_w: np.ndarray,
-                  iap_w: np.ndarray, jscratch: np.ndarray, q0: np.ndarray, q: np.ndarray,
-                  xs: np.ndarray, kmat: np.ndarray, hk: np.ndarray, start_work: np.ndarray,
-                  goal: np.ndarray) -> int:
-    """Static equilibrium and the state at rest for the parameters in ``values``; 0, or 1 with
-    an error in ``msg``. ``vr``: the value references (VR_* of ``entries``)."""
-    # the bare spine too runs the kernels' full path, with no strand and no tissue and the IAP off
-    # (the same numbers as their bare path: nothing is added), so one compiled path serves all
-    return _occupant_init(values, msg, state, head, mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue,
-                          iap, q_ref, free_mask, free, solve, lim, hstep, targets, dts, vr, f_b, jac_b, x_b,
-                          dx_b, f_m, jac_m, x_m, dx_m, jl_w, iap_w, jscratch, q0, q, xs, kmat, hk, start_work,
-                          goal, strands, mus, tissue, iap)
 
 
 @njit(cache=True)

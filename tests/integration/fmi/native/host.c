@@ -67,13 +67,15 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
     fflush(stdout);
 }
 
-#define F(name) static name##TYPE *name;
-F(fmi2Instantiate) F(fmi2FreeInstance) F(fmi2SetupExperiment) F(fmi2EnterInitializationMode)
-F(fmi2ExitInitializationMode) F(fmi2Terminate) F(fmi2Reset) F(fmi2SetReal) F(fmi2GetReal) F(fmi2SetInteger)
-F(fmi2GetInteger) F(fmi2SetBoolean) F(fmi2GetBoolean) F(fmi2DoStep) F(fmi2GetFMUstate) F(fmi2SetFMUstate)
-F(fmi2FreeFMUstate) F(fmi2SerializedFMUstateSize) F(fmi2SerializeFMUstate) F(fmi2DeSerializeFMUstate)
-F(fmi2SetDebugLogging)
-#undef F
+/* every FMI function the host calls: declared once, looked up once */
+#define FMI_FUNCTIONS(F)                                                                                   \
+    F(fmi2Instantiate) F(fmi2FreeInstance) F(fmi2SetupExperiment) F(fmi2EnterInitializationMode)         \
+    F(fmi2ExitInitializationMode) F(fmi2Terminate) F(fmi2Reset) F(fmi2SetReal) F(fmi2GetReal)             \
+    F(fmi2SetInteger) F(fmi2GetInteger) F(fmi2SetBoolean) F(fmi2GetBoolean) F(fmi2DoStep)                 \
+    F(fmi2GetFMUstate) F(fmi2SetFMUstate) F(fmi2FreeFMUstate) F(fmi2SerializedFMUstateSize)              \
+    F(fmi2SerializeFMUstate) F(fmi2DeSerializeFMUstate) F(fmi2SetDebugLogging)
+#define DECLARE(name) static name##TYPE *name;
+FMI_FUNCTIONS(DECLARE)
 
 static const char *arg_string(const char *s) {
     if (strcmp(s, "NULL") == 0) return NULL;
@@ -107,18 +109,13 @@ int main(int argc, char **argv) {
 #endif
         return 3;
     }
-#define F(name)                                     \
-    name = (name##TYPE *)SYM(lib, #name);           \
-    if (!name) {                                    \
-        printf("NOSYMBOL %s\n", #name);             \
-        return 4;                                   \
+#define LOOK_UP(name)                           \
+    name = (name##TYPE *)SYM(lib, #name);       \
+    if (!name) {                                \
+        printf("NOSYMBOL %s\n", #name);         \
+        return 4;                               \
     }
-    F(fmi2Instantiate) F(fmi2FreeInstance) F(fmi2SetupExperiment) F(fmi2EnterInitializationMode)
-    F(fmi2ExitInitializationMode) F(fmi2Terminate) F(fmi2Reset) F(fmi2SetReal) F(fmi2GetReal) F(fmi2SetInteger)
-    F(fmi2GetInteger) F(fmi2SetBoolean) F(fmi2GetBoolean) F(fmi2DoStep) F(fmi2GetFMUstate) F(fmi2SetFMUstate)
-    F(fmi2FreeFMUstate) F(fmi2SerializedFMUstateSize) F(fmi2SerializeFMUstate) F(fmi2DeSerializeFMUstate)
-    F(fmi2SetDebugLogging)
-#undef F
+    FMI_FUNCTIONS(LOOK_UP)
     script = fopen(argv[2], "r");
     if (!script) return 5;
     while (fgets(line, sizeof line, script)) {
