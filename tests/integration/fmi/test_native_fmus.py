@@ -226,6 +226,18 @@ def test_several_instances_in_one_process_are_independent(linux_host, spine, nat
     assert both.calls("out")[:20] != solo.calls("out")[:20]  # the F85 instance is another occupant
 
 
+@NEEDS_WINE
+def test_seat_dll_under_wine_gives_the_same_history(linux_host, windows_host, fmu_dir, native_tmp):
+    u = unzip(fmu_dir / "SeatStroking.fmu", native_tmp / "stroking_wine")
+    script = start(u, resources="EMPTY") + [f"pulse {u.vr['floor.az']} {u.vr['seat.az']} 0.0001 400 -200.0 0.03"]
+    win = run_host(windows_host, u.library("win64"), script, native_tmp)
+    lin = run_host(linux_host, u.library("linux64"), script, native_tmp)
+    a = np.array([v for _, v in win.outputs()])
+    b = np.array([v for _, v in lin.outputs()])
+    assert len(a) == len(b) == 400, (win.lines[-5:], win.stderr[-2000:])
+    assert relative(a, b) < 1e-8 and np.min(b) < -100.0
+
+
 @pytest.mark.parametrize("kind", ["rigid", "cushion", "stroking", "suspension"])
 def test_seat_fmus_run_in_the_c_host(linux_host, fmu_dir, native_tmp, kind):
     from lumbar_fmu.fmi.variables import MODEL_IDENTIFIERS
