@@ -91,10 +91,10 @@ def is_cached(fmu: NativeFmu, key: str, part: str) -> bool:
 
 def engine_objects(fmu: NativeFmu, key: str, say) -> tuple[dict[str, list[Path]], Path]:
     """The engine's objects per platform and the stubs' C source, from the cache or compiled now."""
-    from lumbar_fmu.fmi.native.objects import TRIPLES, data_symbols, emit_objects, stub_source
+    from lumbar_fmu.fmi.native.objects import TRIPLES, data_symbols, emit_objects, object_count, stub_source
 
     folder = cache_folder() / key / fmu.model
-    objects = {p: [folder / f"{p}-{i}.o" for i in range(2)] for p in TRIPLES}
+    objects = {p: [folder / f"{p}-{i}.o" for i in range(object_count(2))] for p in TRIPLES}
     stubs, done = folder / "stubs.c", folder / "objects-complete"
     if done.is_file():
         return objects, stubs

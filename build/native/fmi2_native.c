@@ -28,6 +28,8 @@
 #include <dlfcn.h>
 #endif
 
+#include <cpuid.h>
+
 #include "fmi2Functions.h"
 
 enum { T_REAL, T_INTEGER, T_BOOLEAN };
@@ -75,9 +77,13 @@ static const char *const MODE_NAMES[] = {"?", "instantiated", "initialization", 
 #define MIN_STEP 1e-9
 #define MAX_STEP 10.0
 
-/* the engine (object code from lumbar_fmu.fmi.native.objects) */
+/* the engine (object code from lumbar_fmu.fmi.native.objects), for any x86-64 and for x86-64-v3 */
 extern int32_t engine_init(double *mem);
 extern int32_t engine_step(double *mem, double h);
+extern int32_t engine_init_v3(double *mem);
+extern int32_t engine_step_v3(double *mem, double h);
+typedef int32_t (*EngineInit)(double *);
+typedef int32_t (*EngineStep)(double *, double);
 
 typedef struct {
     uint64_t magic;
@@ -89,6 +95,9 @@ typedef struct {
     size_t n_mem;
     double *data;
     size_t n_data;
+    EngineInit engine_init; /* the CPU level's engine, chosen at fmi2Instantiate */
+    EngineStep engine_step;
+    const char *cpu;
 } Instance;
 
 typedef struct {
@@ -210,6 +219,35 @@ static uint64_t fnv1a(const unsigned char *p, size_t n) {
 static const char *type_name(int t) { return t == T_REAL ? "Real" : t == T_INTEGER ? "Integer" : "Boolean"; }
 static const char *causality_name(int c) {
     return c == C_INPUT ? "input" : c == C_PARAMETER ? "parameter" : "output";
+}
+
+/* -- the CPU level ----------------------------------------------------------------------------------- */
+/* x86-64-v3: AVX, AVX2, FMA, F16C, MOVBE, BMI1, BMI2, LZCNT, with the YMM state enabled by the OS */
+static int cpu_has_v3(void) {
+    unsigned a, b, c, d, lo, hi;
+    if (!__get_cpuid(1, &a, &b, &c, &d)) return 0;
+    if (!((c >> 12) & 1) || !((c >> 22) & 1) || !((c >> 27) & 1) || !((c >> 28) & 1) || !((c >> 29) & 1)) return 0;
+    __asm__ volatile("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
+    (void)hi;
+    if ((lo & 6) != 6) return 0;
+    if (!__get_cpuid_count(7, 0, &a, &b, &c, &d)) return 0;
+    if (!((b >> 3) & 1) || !((b >> 5) & 1) || !((b >> 8) & 1)) return 0;
+    if (!__get_cpuid(0x80000001, &a, &b, &c, &d) || !((c >> 5) & 1)) return 0;
+    return 1;
+}
+
+/* the engine for this CPU; LUMBAR_FMU_CPU=x86-64 forces the baseline one (for comparisons) */
+static void choose_engine(Instance *inst) {
+    const char *force = getenv("LUMBAR_FMU_CPU");
+    if (!(force && strcmp(force, "x86-64") == 0) && cpu_has_v3()) {
+        inst->engine_init = engine_init_v3;
+        inst->engine_step = engine_step_v3;
+        inst->cpu = "x86-64-v3";
+    } else {
+        inst->engine_init = engine_init;
+        inst->engine_step = engine_step;
+        inst->cpu = "x86-64";
+    }
 }
 
 /* -- resources ---------------------------------------------------------------------------------- */
@@ -479,8 +517,10 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
         return NULL;
     }
     strcpy(inst->name, tmp.name);
+    choose_engine(inst);
     fresh(inst);
-    INFO(inst, "%s instantiated (native, %s), model data from %s", MODEL_IDENTIFIER_STRING, MODEL_GUID, folder);
+    INFO(inst, "%s instantiated (native, %s, engine for %s), model data from %s", MODEL_IDENTIFIER_STRING,
+         MODEL_GUID, inst->cpu, folder);
     return inst;
 }
 
@@ -581,7 +621,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     memcpy(inst->mem + (size_t)inst->mem[H_MODEL], inst->data + (size_t)sel[k], (size_t)sel[k + 1] * sizeof(double));
     inst->mem[H_VARIANT] = (double)row;
     memset(inst->mem + (size_t)inst->mem[H_STATE], 0, N_STATE * sizeof(double));
-    if (engine_init(inst->mem) != 0) {
+    if (inst->engine_init(inst->mem) != 0) {
         report(inst, "fmi2ExitInitializationMode", NULL);
         set_mode(inst, MODE_ERROR);
         return fmi2Error;
@@ -639,7 +679,7 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationPoint, fmi2R
         return fmi2Error;
     }
     if (!check_inputs(inst)) return fmi2Discard;
-    status = engine_step(inst->mem, communicationStepSize);
+    status = inst->engine_step(inst->mem, communicationStepSize);
     if (status == 2)
         snprintf(suffix, sizeof suffix, " (the step from t = %.6g s); restore a saved FMU state (fmi2SetFMUstate) "
                  "to go on from before it", now);
@@ -1001,7 +1041,7 @@ FMI2_Export double lumbar_bench(fmi2Component c, int engine_only, unsigned vr, d
     for (int i = 0; i < n; i++) {
         if (engine_only) {
             values_of(inst)[vr] = value;
-            engine_step(inst->mem, h);
+            inst->engine_step(inst->mem, h);
         } else {
             fmi2SetReal(c, &vr, 1, &value);
             fmi2DoStep(c, time_of(inst), h, fmi2True);

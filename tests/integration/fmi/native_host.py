@@ -85,17 +85,19 @@ class HostRun:
         return [(float(t), float(v)) for t, v in self.calls("out")]
 
 
-def run_host(host: Path, library: Path, script: list[str], tmp: Path, timeout: float = 300) -> HostRun:
+def run_host(host: Path, library: Path, script: list[str], tmp: Path, timeout: float = 300,
+             env: dict[str, str] | None = None) -> HostRun:
     """Play ``script`` (lines of host.c's commands) on ``library`` in a process with an empty
-    environment (the Windows host under wine, which gets only what wine itself needs)."""
+    environment but ``env`` (the Windows host under wine, which gets only what wine itself needs)."""
+    extra = dict(env or {})
     path = Path(tmp) / f"script-{uuid.uuid4().hex}.txt"
     path.write_text("\n".join(script) + "\n", encoding="utf-8")
     if host.suffix == ".exe":
         env = {"WINEDEBUG": "-all", "HOME": str(tmp), "WINEPREFIX": str(Path(tmp) / "wineprefix"),
-               "PATH": "/usr/bin:/bin"}
+               "PATH": "/usr/bin:/bin", **extra}
         cmd = [wine(), str(host), str(library), str(path)]
     else:
         env = {}
-        cmd = ["/usr/bin/env", "-i", str(host), str(library), str(path)]
+        cmd = ["/usr/bin/env", "-i", *[f"{k}={v}" for k, v in extra.items()], str(host), str(library), str(path)]
     r = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=timeout, cwd=tmp)
     return HostRun(r.returncode, r.stdout.splitlines(), r.stderr)

@@ -82,6 +82,18 @@ def test_c_host_with_an_empty_environment_matches_the_api(linux_host, spine, nat
     assert np.max(got) > 1500.0  # the pulse loads the spine (the API's peak is ~1.8 kN)
 
 
+def test_both_cpu_levels_give_the_same_history(linux_host, spine, native_tmp):
+    # the engine for x86-64-v3 (FMA, AVX2) where the CPU has it, the baseline one otherwise
+    script = start(spine) + pulse_lines(spine, 1e-3, 100)
+    best = run_host(linux_host, spine.library("linux64"), script, native_tmp)
+    base = run_host(linux_host, spine.library("linux64"), script, native_tmp, env={"LUMBAR_FMU_CPU": "x86-64"})
+    assert "engine for x86-64)" in "\n".join(base.log)
+    a = np.array([v for _, v in best.outputs()])
+    b = np.array([v for _, v in base.outputs()])
+    assert len(a) == len(b) == 100
+    assert relative(a, b) < 1e-9  # fused multiply-adds round differently, nothing more
+
+
 @NEEDS_WINE
 def test_windows_dll_under_wine_gives_the_same_history(linux_host, windows_host, spine, native_tmp):
     h, n = 1e-3, 100
