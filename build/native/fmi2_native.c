@@ -315,7 +315,10 @@ static int resource_folder(const char *loc, char *out, size_t n, char *why, size
             if (hl == 0 || (hl == 9 && strncmp(host, "localhost", 9) == 0)) {
                 p = slash;
             } else { /* a UNC path: //host/share/... */
-                if (hl + 3 >= n) return 0;
+                if (hl + 3 >= n) {
+                    snprintf(why, nwhy, "resourceLocation %.200s...: the host name is too long", loc);
+                    return 0;
+                }
                 out[k++] = '/';
                 out[k++] = '/';
                 memcpy(out + k, host, hl);
@@ -340,7 +343,10 @@ static int resource_folder(const char *loc, char *out, size_t n, char *why, size
                  "or plain paths are accepted", loc);
         return 0;
     } else {
-        if (strlen(loc) >= n) return 0;
+        if (strlen(loc) >= n) {
+            snprintf(why, nwhy, "resourceLocation %.200s...: the path is too long", loc);
+            return 0;
+        }
         strcpy(out, loc);
     }
     k = strlen(out);
