@@ -20,7 +20,7 @@ import sys
 import tempfile
 import uuid
 import zipfile
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from xml.dom.minidom import parseString
 from xml.etree import ElementTree as ET
@@ -50,7 +50,6 @@ class NativeFmu:
     names: tuple[str, ...]
     checked_inputs: set[str]
     default_experiment: dict
-    extra: dict = field(default_factory=dict)
 
 
 def source_hash() -> str:

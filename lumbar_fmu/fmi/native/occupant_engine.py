@@ -31,13 +31,14 @@ from ...solve.equilibrium import settle_into_seat, static_problem
 from ...solve.newton import newton_into
 from ...solve.tangent import residual_and_jacobian_into
 from ..occupant import OUT_KIND_DRIZ, OUT_KIND_OUT, OUT_KIND_RISK, OUT_KIND_TRACK, OUT_KIND_VALID
-from .memory import LEVEL_DISCARD, LEVEL_ERROR, LEVEL_INFO, LEVEL_WARNING, MSG_ARG, MSG_CODE, MSG_LEVEL
+from .memory import LEVEL_DISCARD, LEVEL_ERROR, LEVEL_INFO, LEVEL_WARNING
+from .message import message
 
 # -- the model data of one variant: a header of offsets and scalars, then the arrays ---------------
 (V_MASS, V_IMASS, V_JG, V_JL, V_TIES, V_NTIES, V_CPS, V_NCPS, V_OPT, V_STRANDS, V_NSTRANDS, V_MUS,
  V_TISSUE, V_NTISSUE, V_IAP, V_QREF, V_FREE, V_FREEIDX, V_NFREE, V_SOLVE, V_NSOLVE, V_NH, V_LIM,
- V_HSTEP, V_TARGETS, V_DT, V_FULL, V_HOLD, V_IAP_ON, V_TOTAL_MASS, V_SUM_KN, V_RISK_FORCE,
- V_SUBJECT, V_MUSCLES) = range(34)
+ V_HSTEP, V_TARGETS, V_DT, V_IAP_ON, V_TOTAL_MASS, V_SUM_KN, V_RISK_FORCE, V_SUBJECT,
+ V_MUSCLES) = range(32)
 NV_HEADER = 40
 #: unknowns and residuals of the largest static problem (positions, rest angles, IAP volume)
 NX = NQ + NJ + 1
@@ -54,7 +55,7 @@ NSTATE_ENGINE = S_OUT + NOUT
 K_SUBJECT, K_ACTIVATION, K_GRAVITY, K_ACCEL, K_ACT0, K_SEAT_AZ, K_SEAT_AX, K_T12L1, K_IAP = range(9)
 
 # -- messages: code -> (level, printf format of up to six numbers; %s takes a name of NAMES) ------
-(M_ACT_NEEDS_MUSCLES, M_EQUILIBRIUM, M_UNSTABLE, M_KINEMATIC, M_INVALID, M_READY) = range(20, 26)
+(M_ACT_NEEDS_MUSCLES, M_EQUILIBRIUM, M_UNSTABLE, M_KINEMATIC, M_INVALID, M_READY, M_WORK) = range(20, 27)
 #: the names a %s of a message can take (by index)
 NAMES = ("L5S1", "L4L5", "L3L4", "L2L3", "L1L2", "T12L1", "T11T12", "M50", "F50", "F85", "none",
          "relaxed", "tensed", "custom", "false", "true")
@@ -68,6 +69,8 @@ MESSAGES = {
     M_KINEMATIC: "input seat.az (kinematic) = %.4g m/s2 is beyond the accepted %.4g m/s2 (500 g)",
     M_INVALID: "at t = %.6g s joint %s is compressed %.2f mm, beyond the %.0f mm valid range of its "
                "law: results from here on are extrapolated",
+    M_WORK: "the model data needs %.0f floats of work, more than the %.0f this binary reserves (a build "
+            "error: rebuild the FMU)",
     M_READY: "LumbarSpine ready (native): subject %s, activation %s, muscles %s, iap %s, internal step "
              "%.0f us, static T12/L1 %.1f N, IAP %.0f Pa",
 }
@@ -75,22 +78,6 @@ TOL, MAX_ITER = 1e-8, 80  # the API's (solve.equilibrium.static_equilibrium)
 
 
 # ---------------------------------------------------------------------------------------------------
-@njit(cache=True)
-def message(msg: np.ndarray, code: int, level: int, a0: float = 0.0, a1: float = 0.0, a2: float = 0.0,
-            a3: float = 0.0, a4: float = 0.0, a5: float = 0.0, a6: float = 0.0, a7: float = 0.0) -> None:
-    """Put a message (code, level, arguments) in the message slot for the C layer to log."""
-    msg[MSG_CODE] = code
-    msg[MSG_LEVEL] = level
-    msg[MSG_ARG] = a0
-    msg[MSG_ARG + 1] = a1
-    msg[MSG_ARG + 2] = a2
-    msg[MSG_ARG + 3] = a3
-    msg[MSG_ARG + 4] = a4
-    msg[MSG_ARG + 5] = a5
-    msg[MSG_ARG + 6] = a6
-    msg[MSG_ARG + 7] = a7
-
-
 @njit(cache=True)
 def _cholesky_pivot(k: np.ndarray, n: int) -> float:
     """The smallest pivot of the Cholesky factorisation of the symmetric part of ``k`` (n, n),
@@ -167,10 +154,7 @@ def occupant_init(values: np.ndarray, msg: np.ndarray, state: np.ndarray, head: 
     for i in range(NQ):
         q0[i] = q_ref[i]
     if cps.shape[0] > 0:
-        sum_kn = 0.0
-        for c in range(cps.shape[0]):
-            sum_kn += cps[c, CP_KN]
-        settle_into_seat(q0, free_mask, head[V_TOTAL_MASS], sum_kn, g)
+        settle_into_seat(q0, free_mask, head[V_TOTAL_MASS], head[V_SUM_KN], g)
     v_scale = iap[IP_AREA] * 1e-3
     if head[V_IAP_ON] != 0.0:
         # the baseline: no active muscle, the reference volume solved for the baseline pressure
@@ -362,7 +346,7 @@ def occupant_variant(subject: str, muscles: bool, iap: bool) -> np.ndarray:
     head[V_NTIES], head[V_NCPS] = len(base.ties), len(base.cps)
     head[V_NSTRANDS], head[V_NTISSUE] = len(base.strands), len(base.tissue)
     head[V_NFREE], head[V_NSOLVE], head[V_NH] = len(free), len(solve), n_h
-    head[V_FULL], head[V_HOLD], head[V_IAP_ON] = float(base.full), float(hold), float(iap)
+    head[V_IAP_ON] = float(iap)
     head[V_TOTAL_MASS] = base.total_mass
     head[V_SUM_KN] = float(np.sum(base.cps[:, CP_KN])) if len(base.cps) else 0.0
     head[V_RISK_FORCE] = base.subject.risk_force

@@ -23,8 +23,10 @@ from ..occupant import output_sources
 from ..variables import lumbar_spine_variables
 from .carve import head_of, indices, matrix, message_of, model_of, state_of, take, take2, values_of, \
     vector, work_of
+from .memory import LEVEL_ERROR
+from .message import message
 from .occupant_engine import (
-    NSTATE_ENGINE, NV_HEADER, NX, V_CPS, V_DT, V_FREE, V_FREEIDX, V_HSTEP, V_IAP, V_IMASS, V_JG, V_JL,
+    M_WORK, NSTATE_ENGINE, NV_HEADER, NX, V_CPS, V_DT, V_FREE, V_FREEIDX, V_HSTEP, V_IAP, V_IMASS, V_JG, V_JL,
     V_LIM, V_MASS, V_MUS, V_NCPS, V_NFREE, V_NH, V_NSOLVE, V_NSTRANDS, V_NTIES, V_NTISSUE, V_OPT,
     V_QREF, V_SOLVE, V_STRANDS, V_TARGETS, V_TIES, V_TISSUE, occupant_init, occupant_outputs,
     occupant_step, ready_message,
@@ -116,6 +118,9 @@ def _init(p) -> int:
     hk, pos = take(w, pos, NQ)
     start_work, pos = take(w, pos, NSEAT + NSTATE - IXS + NWORK)
     goal, pos = take(w, pos, NG)
+    if pos > NWORK_FMU:  # the model data asks for more than NWORK_FMU: refuse before writing any of it
+        message(msg, M_WORK, LEVEL_ERROR, pos, NWORK_FMU)
+        return 1
     status = occupant_init(values, msg, state, head, mass, imass, jg, jl, ties, cps, opt, strands, mus,
                            tissue, iap, q_ref, free_mask, free, solve, lim, hstep, targets, dts, VR, f_b,
                            jac_b, x_b, dx_b, f_m, jac_m, x_m, dx_m, jl_w, iap_w, jscratch, q0, q, xs, kmat,

@@ -20,7 +20,7 @@ from seats.elements import static_displacement_of
 from seats.parameters import SP_LIMIT, SP_MASS, seat_array
 
 from .memory import LEVEL_ERROR, LEVEL_INFO, LEVEL_WARNING
-from .occupant_engine import message
+from .message import message
 
 SS_T, SS_DT, SS_LAST_T, SS_LAST_FZ, SS_HAVE_LAST, SS_S0 = range(6)
 SS_Y = 8
