@@ -7,7 +7,7 @@ Run: python benchmarks/bench_native.py
 - the C host (tests/integration/fmi/native/host.c, compiled with ziglang) in a fresh process with
   an empty environment: fmi2Instantiate ... fmi2ExitInitializationMode, five times;
 - full model (M50, relaxed, muscles and IAP) in the C host: 300 ms at 1 ms and 0.1 ms communication
-  steps; the FMI overhead per doStep: a run of one internal step per doStep against the same internal
+  steps, the FMI 2.0 FMU and its FMI 3.0 twin (the host's FMI 3.0 build); the FMI overhead per doStep: a run of one internal step per doStep against the same internal
   steps in one doStep;
 - fmpy.simulate_fmu, 300 ms at 1 ms; libcosim, stroking seat + occupant at 0.1 ms.
 Targets (issue 10): build <= 60 s; cold start <= 50 ms; overhead <= 0.5 us; C host >= 50x real time;
@@ -69,12 +69,19 @@ def main() -> None:
           f"{min(starts) * 1e3:.1f} ms min, {statistics.median(starts) * 1e3:.1f} ms median of 5; target <= 50 ms")
 
     az = u.vr["seat.az"]
+    host3 = compile_host("linux64", tmp, "3.0")
+    u3 = unzip(fmus / "LumbarSpine_fmi3.fmu", tmp / "spine3")
+    init3 = [f"instantiate a {u3.guid} {u3.resources_uri} 0", "setup 0", "enter", "exit"]
     for h in (1e-3, 1e-4):
         n = int(round(0.3 / h))
-        runs = [run_host(host, u.library("linux64"), init + [f"bench {az} {h!r} {n}"], tmp) for _ in range(5)]
-        per = min(float(r.calls("bench")[0][0]) for r in runs)
-        print(f"C host, full model, 300 ms at {h * 1e3:g} ms (best of 5): {per * 1e6:.2f} us per doStep, "
-              f"{h / per:.0f}x real time; target >= 50x")
+        per = {}
+        for version, hst, unz, start in (("2.0", host, u, init), ("3.0", host3, u3, init3)):
+            runs = [run_host(hst, unz.library("linux64"), start + [f"bench {unz.vr['seat.az']} {h!r} {n}"], tmp)
+                    for _ in range(5)]
+            per[version] = min(float(r.calls("bench")[0][0]) for r in runs)
+        print(f"C host, full model, 300 ms at {h * 1e3:g} ms (best of 5): FMI 2.0 {per['2.0'] * 1e6:.2f} us per "
+              f"doStep, {h / per['2.0']:.0f}x real time (target >= 50x); FMI 3.0 twin {per['3.0'] * 1e6:.2f} us, "
+              f"{h / per['3.0']:.0f}x (FMI 3.0 / 2.0 time {per['3.0'] / per['2.0']:.2f})")
     # the FMI layer's own cost: the same steps through fmi2SetReal + fmi2DoStep and straight into the
     # engine, timed in C in one process (a copy of the binary built with LUMBAR_BENCH)
     import ctypes

@@ -192,6 +192,8 @@ def build_fmu(model: str, description: str, core: tuple[str, str, str], out_dir:
 #: the FMU backends: native (the default: C FMI layer and the kernels compiled ahead of time, no
 #: Python at run time) and pythonfmu (the FMU embeds the host's Python and steps the Python code)
 BACKENDS = ("native", "pythonfmu")
+#: the FMI versions the native backend writes (each FMU as a twin: ``X.fmu`` FMI 2.0, ``X_fmi3.fmu`` FMI 3.0)
+FMI_VERSIONS = ("2.0", "3.0")
 LUMBAR_SPINE_DESCRIPTION = ("Planar lumbar spine occupant model for vertical impact (T11-sacrum, seven "
                             "viscoelastic joints): seat-pan acceleration in, joint loads and injury risk out")
 LUMBAR_SPINE_EXPERIMENT = {"startTime": 0.0, "stopTime": 0.3, "stepSize": 0.001}
@@ -239,24 +241,39 @@ def native_spec(name: str):
     return nb.seat(name, *_seat_description(name))
 
 
-def build_lumbar_spine(out_dir, backend: str = "native", progress=None) -> Path:
-    """Write ``LumbarSpine.fmu`` into ``out_dir`` with ``backend`` (``BACKENDS``)."""
+def check_fmi_version(backend: str, fmi_version: str) -> str:
+    if fmi_version not in FMI_VERSIONS:
+        raise BuildError(f"FMI version {fmi_version!r}: accepted {', '.join(FMI_VERSIONS)}")
+    if fmi_version != "2.0" and backend != "native":
+        raise BuildError(f"the {backend} backend writes FMI 2.0 only; FMI {fmi_version} FMUs come from the "
+                         "native backend")
+    return fmi_version
+
+
+def build_lumbar_spine(out_dir, backend: str = "native", progress=None, fmi_version: str = "2.0") -> Path:
+    """Write ``LumbarSpine.fmu`` (FMI 2.0) or ``LumbarSpine_fmi3.fmu`` (FMI 3.0, native only) into
+    ``out_dir`` with ``backend`` (``BACKENDS``)."""
     from lumbar_fmu.fmi.variables import lumbar_spine_variables
 
-    if check_backend(backend) == "native":
+    check_fmi_version(check_backend(backend), fmi_version)
+    if backend == "native":
         _prepare_native_in_parallel(progress or (lambda message: None), seats=())
-        return _validated(_native().build_native(native_spec("LumbarSpine"), Path(out_dir), progress))
+        return _validated(_native().build_native(native_spec("LumbarSpine"), Path(out_dir), progress,
+                                                 fmi_version=fmi_version))
     return build_fmu("LumbarSpine", LUMBAR_SPINE_DESCRIPTION, ("lumbar_fmu.fmi.occupant", "OccupantFmuCore",
                                                                "OccupantFmuCore"),
                      Path(out_dir), lumbar_spine_variables(), LUMBAR_SPINE_EXPERIMENT)
 
 
-def build_seat(kind: str, out_dir, backend: str = "native", progress=None) -> Path:
-    """Write the seat FMU of ``kind`` (``lumbar_fmu.fmi.variables.MODEL_IDENTIFIERS``) into ``out_dir``."""
+def build_seat(kind: str, out_dir, backend: str = "native", progress=None, fmi_version: str = "2.0") -> Path:
+    """Write the seat FMU of ``kind`` (``lumbar_fmu.fmi.variables.MODEL_IDENTIFIERS``; FMI 3.0:
+    ``<identifier>_fmi3.fmu``) into ``out_dir``."""
     from lumbar_fmu.fmi.variables import MODEL_IDENTIFIERS, seat_variables
 
-    if check_backend(backend) == "native":
-        return _validated(_native().build_native(native_spec(kind), Path(out_dir), progress))
+    check_fmi_version(check_backend(backend), fmi_version)
+    if backend == "native":
+        return _validated(_native().build_native(native_spec(kind), Path(out_dir), progress,
+                                                 fmi_version=fmi_version))
     description, experiment = _seat_description(kind)
     return build_fmu(MODEL_IDENTIFIERS[kind], description, ("lumbar_fmu.fmi.seat", "seat_core",
                                                             f"seat_core({kind!r})"),
@@ -305,10 +322,13 @@ def _prepare_entry():
 
 
 def build_all(out_dir, progress=None, backend: str = "native") -> list[Path]:
-    """Every FMU of the project: LumbarSpine.fmu, the seat FMUs, for each seat the OSP system
-    structure that couples it to LumbarSpine.fmu (``cosim/<seat>/OspSystemStructure.xml``), and,
-    with fmu-manipulation-toolbox installed (the ``cosim`` extra), the nested FMUs of seat plus
-    occupant (``LumbarSpine<Seat>.fmu``). ``progress(message)`` is told of each step."""
+    """Every FMU of the project: LumbarSpine.fmu, the seat FMUs, their FMI 3.0 twins
+    (``*_fmi3.fmu``, native backend), for each seat the system that couples it to LumbarSpine.fmu
+    as an OSP system structure (``cosim/<seat>/OspSystemStructure.xml``) and as an SSP 1.0 package
+    (``ssp/LumbarSpine<Seat>.ssp``: the FMUs, the connections and the M50 relaxed parameter sets),
+    both from one description (``structure.seat_occupant``), and, with fmu-manipulation-toolbox
+    installed (the ``cosim`` extra), the nested FMUs of seat plus occupant
+    (``LumbarSpine<Seat>.fmu``). ``progress(message)`` is told of each step."""
     import importlib.util
 
     from lumbar_fmu.fmi.structure import seat_occupant
@@ -318,13 +338,19 @@ def build_all(out_dir, progress=None, backend: str = "native") -> list[Path]:
     out_dir = Path(out_dir)
     if check_backend(backend) == "native":
         _prepare_native_in_parallel(say, KINDS)
-    say(f"LumbarSpine.fmu ({backend})")
-    paths = [build_lumbar_spine(out_dir, backend, progress)]
+    versions = FMI_VERSIONS if backend == "native" else ("2.0",)
+    paths = []
+    for version in versions:
+        say(f"LumbarSpine FMU, FMI {version} ({backend})")
+        paths.append(build_lumbar_spine(out_dir, backend, progress, version))
+        for k in KINDS:
+            say(f"seat FMU: {k}, FMI {version} ({backend})")
+            paths.append(build_seat(k, out_dir, backend, progress, version))
     for k in KINDS:
-        say(f"seat FMU: {k} ({backend})")
-        paths.append(build_seat(k, out_dir, backend, progress))
-    for k in KINDS:
-        paths.append(seat_occupant(k, out_dir).write_osp(out_dir / "cosim" / k / "OspSystemStructure.xml"))
+        system = seat_occupant(k, out_dir, parameters=_system_parameters(k))
+        paths.append(system.write_osp(out_dir / "cosim" / k / "OspSystemStructure.xml"))
+        say(f"SSP package: LumbarSpine + {k} seat")
+        paths.append(write_ssp(system, out_dir / "ssp" / f"{nested_name(k)}.ssp"))
     if importlib.util.find_spec("fmu_manipulation_toolbox") is None:
         say("nested seat-plus-occupant FMUs skipped: they need fmu-manipulation-toolbox "
             "(pip install 'lumbar-fmu[cosim]')")
@@ -333,6 +359,52 @@ def build_all(out_dir, progress=None, backend: str = "native") -> list[Path]:
         say(f"nested FMU: LumbarSpine + {k} seat")
         paths.append(build_nested(k, out_dir))
     return paths
+
+
+def _system_parameters(kind: str) -> dict:
+    """The parameter sets of our seat + occupant systems: the M50 relaxed occupant on the seat's
+    defaults (what ``lumbar-fmu cosim`` runs by default)."""
+    from lumbar_fmu.fmi.cosim import system_parameters
+
+    return system_parameters(kind, "M50", "relaxed")
+
+
+def write_ssp(system, path: Path) -> Path:
+    """Write ``system`` as an SSP package, checked by ``check_ssp``."""
+    from lumbar_fmu.fmi.ssp import write_ssp as write
+
+    return check_ssp(write(system, path))
+
+
+def check_ssp(path: Path) -> Path:
+    """``path``, once fmpy's SSP reader has read it with schema validation."""
+    from fmpy.ssp.ssd import read_ssd
+
+    try:
+        read_ssd(str(path), validate=True)
+    except Exception as exc:  # fmpy raises lxml's errors or bare Exceptions
+        Path(path).unlink(missing_ok=True)
+        raise BuildError(f"{Path(path).name} does not validate against the SSP 1.0 schema: {exc}") from None
+    return Path(path)
+
+
+def build_seat_fmu_ssp(seat_fmu, out_dir, mapping=None, subject: str = "M50", activation: str = "relaxed",
+                       seat_params: dict | None = None, progress=None) -> Path:
+    """``lumbar-fmu build --ssp-with SEAT.fmu``: the SSP package coupling a user's seat FMU to
+    LumbarSpine.fmu (built into ``out_dir`` first when it is not there), its ports mapped by
+    ``mapping`` and checked (``lumbar_fmu.fmi.byo_seat``): ``ssp/<seat model>LumbarSpine.ssp``."""
+    from lumbar_fmu.fmi.cosim import seat_fmu_ssp
+    from lumbar_fmu.fmi.ssp import ports_of
+
+    out_dir = Path(out_dir)
+    if not (out_dir / "LumbarSpine.fmu").is_file():
+        (progress or (lambda message: None))("LumbarSpine FMU, FMI 2.0 (native)")
+        build_lumbar_spine(out_dir, "native", progress)
+    model = ports_of(seat_fmu)[1]
+    name = "".join(ch for ch in model if ch.isalnum() or ch in "_-") or "Seat"
+    path, _ = seat_fmu_ssp(seat_fmu, out_dir / "ssp" / f"{name}LumbarSpine.ssp", subject, activation,
+                           mapping=mapping, fmu_dir=out_dir, seat_params=seat_params)
+    return check_ssp(path)
 
 
 def nested_name(kind: str) -> str:

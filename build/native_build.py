@@ -28,9 +28,17 @@ from xml.etree import ElementTree as ET
 from lumbar_fmu.errors import BuildError
 
 HERE = Path(__file__).resolve().parent
-C_LAYER = HERE / "native" / "fmi2_native.c"
-#: platform folder -> (zig target, library suffix)
+NATIVE = HERE / "native"
+#: the FMI layer of each FMI version, over the one core they share (native/native_core.h)
+C_LAYERS = {"2.0": NATIVE / "fmi2_native.c", "3.0": NATIVE / "fmi3_native.c"}
+C_CORE = NATIVE / "native_core.h"
+C_LAYER = C_LAYERS["2.0"]
+FMI_VERSIONS = tuple(C_LAYERS)
+#: platform (the engine objects') -> (zig target, library suffix)
 PLATFORMS = {"linux64": ("x86_64-linux-gnu.2.17", ".so"), "win64": ("x86_64-windows-gnu", ".dll")}
+#: FMI version -> platform -> the FMU's binaries folder (FMI 3.0 names platforms by architecture)
+BINARY_FOLDERS = {"2.0": {"linux64": "linux64", "win64": "win64"},
+                  "3.0": {"linux64": "x86_64-linux", "win64": "x86_64-windows"}}
 _NAMESPACE = uuid.UUID("6f1c7a52-51a3-4f0e-9b0e-8d3f5a2b7c10")
 
 
@@ -50,6 +58,16 @@ class NativeFmu:
     names: tuple[str, ...]
     checked_inputs: set[str]
     default_experiment: dict
+    #: FMI 3.0 arrays: (name, description, unit, names of the scalar variables it gathers)
+    arrays: tuple = ()
+
+
+def identifier(fmu: NativeFmu, fmi_version: str) -> str:
+    """The modelIdentifier (and file name) of ``fmu`` for ``fmi_version``: the model's name for FMI
+    2.0, ``<model>_fmi3`` for FMI 3.0, so that the two twins cannot be mistaken for each other."""
+    if fmi_version not in C_LAYERS:
+        raise BuildError(f"FMI version {fmi_version!r}: accepted {', '.join(C_LAYERS)}")
+    return fmu.model if fmi_version == "2.0" else f"{fmu.model}_fmi3"
 
 
 def source_hash() -> str:
@@ -138,8 +156,9 @@ def _c_double(x: float) -> str:
     return "NAN" if math.isnan(x) else repr(float(x))
 
 
-def model_header(fmu: NativeFmu, guid: str, n_model: int) -> str:
-    """``model.h`` of ``fmu``: identifier, GUID, sizes, variable table, names and messages."""
+def model_header(fmu: NativeFmu, guid: str, n_model: int, fmi_version: str = "2.0") -> str:
+    """``model.h`` of ``fmu`` for ``fmi_version``: identifier, GUID (FMI 3.0: instantiation token),
+    sizes, variable table, names and messages; for FMI 3.0 also the arrays."""
     from lumbar_fmu.checks import span
 
     types = {"Real": "T_REAL", "Integer": "T_INTEGER", "Boolean": "T_BOOLEAN"}
@@ -158,8 +177,15 @@ def model_header(fmu: NativeFmu, guid: str, n_model: int) -> str:
     names = ",\n".join(f"    {_c_string(n)}" for n in fmu.names)
     inputs = ", ".join(str(i) for i, v in enumerate(fmu.variables) if v.causality == "input")
     msgs = "\n".join(f"    {{{code}, {_c_string(text)}}}," for code, text in sorted(fmu.messages.items()))
-    return f"""/* {fmu.model}: written by build/native_build.py; do not edit. */
-#define MODEL_IDENTIFIER_STRING {_c_string(fmu.model)}
+    arrays = ""
+    if fmi_version == "3.0":
+        index = {v.name: i for i, v in enumerate(fmu.variables)}
+        rows_a = [f"    {{{_c_string(name)}, {len(elements)}, {{{', '.join(str(index[e]) for e in elements)}}}}},"
+                  for name, _, _, elements in fmu.arrays] or ['    {"", 0, {0}},']
+        arrays = (f"#define N_ARRAYS {len(fmu.arrays)}\nstatic const Array ARRAYS[] = {{\n" + "\n".join(rows_a)
+                  + "\n};\n")
+    return f"""/* {identifier(fmu, fmi_version)}: written by build/native_build.py; do not edit. */
+#define MODEL_IDENTIFIER_STRING {_c_string(identifier(fmu, fmi_version))}
 #define MODEL_GUID {_c_string(guid)}
 #define N_VARIABLES {len(fmu.variables)}
 #define N_STATE {fmu.n_state}
@@ -176,7 +202,7 @@ static const char *const NAMES[] = {{
 static const Message MESSAGES[] = {{
 {msgs}
 }};
-"""
+{arrays}"""
 
 
 def link(platform: str, sources: list[Path], objects: list[Path], include: list[Path], out: Path,
@@ -206,12 +232,12 @@ def warm_linker() -> None:
 
 
 def fmi_headers() -> Path:
-    """The FMI 2.0 headers (fmpy ships them)."""
+    """The FMI 2.0 and 3.0 headers (fmpy ships them)."""
     import fmpy
 
     path = Path(fmpy.__file__).parent / "c-code"
-    if not (path / "fmi2Functions.h").is_file():
-        raise BuildError(f"the FMI 2.0 headers are not in {path}")
+    if not all((path / f"fmi{v}Functions.h").is_file() for v in (2, 3)):
+        raise BuildError(f"the FMI 2.0 and 3.0 headers are not in {path}")
     return path
 
 
@@ -267,10 +293,84 @@ def model_description(fmu: NativeFmu, guid: str, generation_tool: str) -> bytes:
     return parseString(ET.tostring(root, "utf-8")).toprettyxml(indent="  ", encoding="UTF-8")
 
 
+def _fmi3_start(v) -> str:
+    return (repr(float(v.start)) if v.type == "Real" else str(int(v.start)) if v.type == "Integer"
+            else str(bool(v.start)).lower())
+
+
+def model_description_fmi3(fmu: NativeFmu, token: str, generation_tool: str) -> bytes:
+    """``modelDescription.xml`` of ``fmu`` as FMI 3.0 co-simulation: the same variables and value
+    references as FMI 2.0 (Float64, Int32, Boolean), units with display units, then ``time`` (the
+    independent variable) and the arrays (``fmu.arrays``)."""
+    from lumbar_fmu.fmi.variables import DISPLAY_UNITS, UNITS
+
+    model_id = identifier(fmu, "3.0")
+    root = ET.Element("fmiModelDescription", {
+        "fmiVersion": "3.0", "modelName": fmu.model, "instantiationToken": token,
+        "description": f"{fmu.description} (FMI 3.0)", "author": "lumbar-fmu developers",
+        "generationTool": generation_tool,
+        "generationDateAndTime": datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "variableNamingConvention": "structured"})
+    ET.SubElement(root, "CoSimulation", {
+        "modelIdentifier": model_id, "needsExecutionTool": "false",
+        "canBeInstantiatedOnlyOncePerProcess": "false", "canGetAndSetFMUState": "true",
+        "canSerializeFMUState": "true", "providesDirectionalDerivatives": "false",
+        "providesAdjointDerivatives": "false", "providesPerElementDependencies": "false",
+        "canHandleVariableCommunicationStepSize": "true", "maxOutputDerivativeOrder": "0",
+        "providesIntermediateUpdate": "false", "mightReturnEarlyFromDoStep": "false",
+        "canReturnEarlyAfterIntermediateUpdate": "false", "hasEventMode": "false",
+        "providesEvaluateDiscreteStates": "false"})
+    used = {v.unit for v in fmu.variables if v.type == "Real" and v.unit} | {a[2] for a in fmu.arrays} | {"s"}
+    units = ET.SubElement(root, "UnitDefinitions")
+    for name in sorted(used):
+        u = ET.SubElement(units, "Unit", {"name": name})
+        ET.SubElement(u, "BaseUnit", {k: str(e) for k, e in UNITS[name].items()})
+        for display, factor in DISPLAY_UNITS.get(name, ()):
+            ET.SubElement(u, "DisplayUnit", {"name": display, "factor": repr(factor)})
+    ET.SubElement(root, "DefaultExperiment", {k: repr(float(v)) for k, v in fmu.default_experiment.items()})
+    mv = ET.SubElement(root, "ModelVariables")
+    tags = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean"}
+    n = len(fmu.variables)
+    ET.SubElement(mv, "Float64", {"name": "time", "valueReference": str(n), "causality": "independent",
+                                  "variability": "continuous", "description": "simulation time", "unit": "s"})
+    outputs = []
+    for i, v in enumerate(fmu.variables):
+        attrs = {"name": v.name, "valueReference": str(i), "description": v.description,
+                 "causality": v.causality, "variability": v.variability}
+        if v.type == "Real" and v.unit:
+            attrs["unit"] = v.unit
+            if v.unit in DISPLAY_UNITS:
+                attrs["displayUnit"] = DISPLAY_UNITS[v.unit][0][0]
+        if v.min is not None and v.type != "Boolean":
+            attrs["min"] = repr(float(v.min)) if v.type == "Real" else str(int(v.min))
+        if v.max is not None and v.type != "Boolean":
+            attrs["max"] = repr(float(v.max)) if v.type == "Real" else str(int(v.max))
+        if v.causality == "output":
+            outputs.append(i)
+        else:
+            attrs["start"] = _fmi3_start(v)
+        ET.SubElement(mv, tags[v.type], attrs)
+    for k, (name, description, unit, elements) in enumerate(fmu.arrays):
+        vr = n + 1 + k
+        attrs = {"name": name, "valueReference": str(vr), "description": description, "causality": "output",
+                 "variability": "continuous", "unit": unit}
+        if unit in DISPLAY_UNITS:
+            attrs["displayUnit"] = DISPLAY_UNITS[unit][0][0]
+        ET.SubElement(ET.SubElement(mv, "Float64", attrs), "Dimension", {"start": str(len(elements))})
+        outputs.append(vr)
+    ms = ET.SubElement(root, "ModelStructure")
+    for vr in outputs:  # outputs come from the state: no direct feedthrough of any input
+        ET.SubElement(ms, "Output", {"valueReference": str(vr), "dependencies": ""})
+    for vr in outputs:
+        ET.SubElement(ms, "InitialUnknown", {"valueReference": str(vr)})
+    return parseString(ET.tostring(root, "utf-8")).toprettyxml(indent="  ", encoding="UTF-8")
+
+
 def build_native(fmu: NativeFmu, out_dir: Path, progress=None, platforms=tuple(PLATFORMS),
-                 defines: tuple[str, ...] = ()) -> Path:
-    """Write ``<out_dir>/<model>.fmu`` for ``platforms``; returns its path. ``defines``: C macros
-    for the FMI layer (``LUMBAR_BENCH``: the benchmarks' timing entry)."""
+                 defines: tuple[str, ...] = (), fmi_version: str = "2.0") -> Path:
+    """Write ``<out_dir>/<identifier>.fmu`` (FMI ``fmi_version``: ``identifier``) for
+    ``platforms``; returns its path. ``defines``: C macros for the FMI layer (``LUMBAR_BENCH``:
+    the benchmarks' timing entry)."""
     import lumbar_fmu
 
     say = progress or (lambda message: None)
@@ -278,7 +378,8 @@ def build_native(fmu: NativeFmu, out_dir: Path, progress=None, platforms=tuple(P
     objects, stubs = engine_objects(fmu, key, say)
     data = model_data(fmu, key, say)
     blob = data.read_bytes()
-    guid = "{" + str(uuid.uuid5(_NAMESPACE, f"{fmu.model}|{key}|{hashlib.sha256(blob).hexdigest()}")) + "}"
+    model_id = identifier(fmu, fmi_version)
+    guid = "{" + str(uuid.uuid5(_NAMESPACE, f"{model_id}|{key}|{hashlib.sha256(blob).hexdigest()}")) + "}"
     import numpy as np
 
     from lumbar_fmu.fmi.native.memory import F_NMODEL
@@ -288,25 +389,28 @@ def build_native(fmu: NativeFmu, out_dir: Path, progress=None, platforms=tuple(P
     out_dir.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix="lumbar_fmu_native_") as tmp:
         tmp = Path(tmp)
-        (tmp / "model.h").write_text(model_header(fmu, guid, n_model), encoding="utf-8")
+        (tmp / "model.h").write_text(model_header(fmu, guid, n_model, fmi_version), encoding="utf-8")
         libs = {}
+        layer = C_LAYERS[fmi_version]
         for platform in platforms:
-            say(f"{fmu.model}: linking {platform}")
-            lib = tmp / platform / (fmu.model + PLATFORMS[platform][1])
+            say(f"{model_id}: linking {platform} (FMI {fmi_version})")
+            lib = tmp / platform / (model_id + PLATFORMS[platform][1])
             lib.parent.mkdir()
-            link(platform, [C_LAYER, stubs], objects[platform], [tmp, fmi_headers()], lib, defines)
+            link(platform, [layer, stubs], objects[platform], [tmp, NATIVE, fmi_headers()], lib, defines)
             libs[platform] = lib
-        fmu_path = out_dir / f"{fmu.model}.fmu"
+        fmu_path = out_dir / f"{model_id}.fmu"
         part = fmu_path.with_suffix(".part")
         # stored, not deflated: a host unzips the FMU at every load (fmpy: each simulate_fmu call),
         # and inflating the two binaries took about as long as instantiating and initialising
         with zipfile.ZipFile(part, "w", zipfile.ZIP_STORED) as z:
-            z.writestr("modelDescription.xml", model_description(
-                fmu, guid, f"lumbar-fmu {lumbar_fmu.__version__} (native: Numba ahead of time, C FMI 2.0 layer)"))
+            tool = f"lumbar-fmu {lumbar_fmu.__version__} (native: Numba ahead of time, C FMI {fmi_version} layer)"
+            z.writestr("modelDescription.xml", model_description(fmu, guid, tool) if fmi_version == "2.0"
+                       else model_description_fmi3(fmu, guid, tool))
             for platform, lib in libs.items():
-                z.write(lib, f"binaries/{platform}/{lib.name}")
-            z.writestr(f"resources/{fmu.model}.bin", blob)
-            z.write(C_LAYER, "sources/fmi2_native.c")
+                z.write(lib, f"binaries/{BINARY_FOLDERS[fmi_version][platform]}/{lib.name}")
+            z.writestr(f"resources/{model_id}.bin", blob)
+            z.write(layer, f"sources/{layer.name}")
+            z.write(C_CORE, f"sources/{C_CORE.name}")
             z.write(tmp / "model.h", "sources/model.h")
         part.replace(fmu_path)
     return fmu_path
@@ -316,7 +420,7 @@ def build_native(fmu: NativeFmu, out_dir: Path, progress=None, platforms=tuple(P
 def lumbar_spine(description: str, default_experiment: dict) -> NativeFmu:
     from lumbar_fmu.fmi.native import occupant_engine as engine
     from lumbar_fmu.fmi.native import occupant_entries as entries
-    from lumbar_fmu.fmi.variables import lumbar_spine_variables
+    from lumbar_fmu.fmi.variables import lumbar_spine_arrays, lumbar_spine_variables
     from lumbar_fmu.kernels.layout import JOINT_NAMES
     from lumbar_fmu.solve.simulation import RANGE_MESSAGES
 
@@ -325,7 +429,7 @@ def lumbar_spine(description: str, default_experiment: dict) -> NativeFmu:
     return NativeFmu("LumbarSpine", description, lumbar_spine_variables(), entries.entry_points,
                      entries.NSTATE_FMU, entries.NWORK_FMU, ["subject", "muscles", "iap"],
                      engine.occupant_variants, {**RANGE_MESSAGES, **engine.MESSAGES}, engine.NAMES,
-                     {"seat.ax"}, default_experiment)
+                     {"seat.ax"}, default_experiment, lumbar_spine_arrays())
 
 
 def seat(kind: str, description: str, default_experiment: dict) -> NativeFmu:

@@ -69,10 +69,23 @@ def _progress(a: argparse.Namespace):
     return None if a.json else (lambda m: print(f"building {m} ...", file=sys.stderr, flush=True))
 
 
-def cmd_build(a: argparse.Namespace) -> int:
-    from .fmi.build import build_all
+def _floats(pairs: dict, what: str) -> dict[str, float]:
+    try:
+        return {k: float(v) for k, v in pairs.items()}
+    except ValueError as exc:
+        raise InputError(f"{what}: {exc}") from None
 
-    paths = build_all(a.out, progress=_progress(a), backend=a.backend)
+
+def cmd_build(a: argparse.Namespace) -> int:
+    from .fmi.build import build_all, build_seat_fmu_ssp
+
+    if a.ssp_with is None and (a.map or a.seat_param):
+        raise InputError("--map and --seat-param go with --ssp-with SEAT.fmu")
+    if a.ssp_with is not None:
+        paths = [build_seat_fmu_ssp(a.ssp_with, a.out, a.map, a.subject, a.activation,
+                                    _floats(seat_params(a), "--seat-param"), progress=_progress(a))]
+    else:
+        paths = build_all(a.out, progress=_progress(a), backend=a.backend)
     return _emit(a, {"fmus": [str(p) for p in paths]}, lambda: "\n".join(f"wrote {p}" for p in paths))
 
 
@@ -131,11 +144,32 @@ def cmd_seats(a: argparse.Namespace) -> int:
 
 def cmd_cosim(a: argparse.Namespace) -> int:
     from .analysis import report
-    from .fmi.cosim import cosim
+    from .fmi import cosim as co
 
-    r = cosim(a.pulse, a.seat, a.subject, a.activation, step=a.step, duration=a.duration,
-              fmu_dir=a.fmu_dir, seat_params={k: float(v) for k, v in seat_params(a).items()})
+    if a.ssp and a.seat_fmu:
+        raise InputError("--ssp and --seat-fmu: give one (an SSP already holds its seat)")
+    if (a.ssp or a.seat_fmu) and a.seat:
+        raise InputError("--seat names one of our seat FMUs; with --ssp or --seat-fmu the seat is theirs")
+    if a.map and not a.seat_fmu:
+        raise InputError("--map renames the ports of a seat FMU: it goes with --seat-fmu")
+    if a.floor and not a.ssp:
+        raise InputError("--floor names the floor input of an SSP: it goes with --ssp")
+    params = _floats(seat_params(a), "--seat-param")
+    if a.ssp:
+        if params:
+            raise InputError("--seat-param: an SSP binds its own parameters (edit its parameter sets)")
+        r = co.cosim_ssp(a.ssp, a.pulse, step=a.step, duration=a.duration, subject=a.subject,
+                         activation=a.activation, floor=a.floor)
+    elif a.seat_fmu:
+        r = co.cosim_seat_fmu(a.seat_fmu, a.pulse, a.subject or "M50", a.activation or "relaxed", mapping=a.map,
+                              step=a.step or co.COSIM_STEP, duration=a.duration, fmu_dir=a.fmu_dir,
+                              seat_params=params)
+    else:
+        r = co.cosim(a.pulse, a.seat or "stroking", a.subject or "M50", a.activation or "relaxed",
+                     step=a.step or co.COSIM_STEP, duration=a.duration, fmu_dir=a.fmu_dir, seat_params=params)
     j = r.to_json()
+    if a.plot:
+        j["plot"] = str(r.plot(a.plot))
     return _emit(a, j, lambda: report.cosim(j))
 
 
@@ -251,6 +285,16 @@ def parser() -> argparse.ArgumentParser:
     b.add_argument("--backend", choices=("native", "pythonfmu"), default="native",
                    help="native (default): C FMI layer with the kernels compiled ahead of time, no Python "
                    "at run time, linux64 and win64; pythonfmu: the FMU embeds the host's Python")
+    b.add_argument("--ssp-with", metavar="SEAT.fmu", default=None,
+                   help="write only the SSP package that couples your seat FMU to LumbarSpine.fmu "
+                        "(ssp/<seat>LumbarSpine.ssp; LumbarSpine.fmu is built first if --out lacks it)")
+    b.add_argument("--map", default=None, metavar="OURS=THEIRS,...",
+                   help="with --ssp-with: your seat's port names for seat.az, occupant.Fz, floor.az "
+                        "(and seat.z, seat.force to report them)")
+    b.add_argument("--subject", default="M50", choices=SUBJECT_NAMES, help="with --ssp-with (default M50)")
+    b.add_argument("--activation", default="relaxed", choices=STATES, help="with --ssp-with (default relaxed)")
+    b.add_argument("--seat-param", default=None, metavar="NAME=VALUE,...",
+                   help="with --ssp-with: your seat FMU's parameters, bound in its parameter set")
     b.add_argument("--json", action="store_true", help="print one JSON object")
     b.set_defaults(func=cmd_build)
 
@@ -298,14 +342,26 @@ def parser() -> argparse.ArgumentParser:
     st.add_argument("--json", action="store_true", help="print one JSON object")
     st.set_defaults(func=cmd_seats)
 
-    cs = sub.add_parser("cosim", help="co-simulate a seat FMU and LumbarSpine.fmu in libcosim")
+    cs = sub.add_parser("cosim", help="co-simulate a seat FMU and LumbarSpine.fmu in libcosim: one of ours "
+                        "(--seat), an SSP package (--ssp) or your own seat FMU (--seat-fmu)")
     cs.add_argument("--pulse", default="faa-25.562-b1", help="floor pulse: " + PULSE_HELP)
-    _seat_args(cs, "stroking", "seat FMU (default stroking)")
-    cs.add_argument("--subject", default="M50", choices=SUBJECT_NAMES)
-    cs.add_argument("--activation", default="relaxed", choices=STATES)
-    cs.add_argument("--step", type=float, default=COSIM_STEP,
-                    help=f"communication step (s), default {COSIM_STEP:g}; refused above the seat's measured "
-                         "limit (" + ", ".join(f"{k} {v * 1e3:g} ms" for k, v in MAX_COSIM_STEP.items()) + ")")
+    _seat_args(cs, None, "our seat FMU (default stroking)")
+    cs.add_argument("--ssp", default=None, metavar="FILE.ssp",
+                    help="run an SSP package (ours from lumbar-fmu build, or yours) holding LumbarSpine and a seat")
+    cs.add_argument("--floor", default=None, metavar="ELEMENT.CONNECTOR",
+                    help="with --ssp: the input the floor pulse drives (m/s2), when the SSP does not say")
+    cs.add_argument("--seat-fmu", default=None, metavar="SEAT.fmu",
+                    help="your seat FMU: it gives the pan acceleration and takes the occupant's force and the floor "
+                         "acceleration (FMI 2.0 co-simulation)")
+    cs.add_argument("--map", default=None, metavar="OURS=THEIRS,...",
+                    help="with --seat-fmu: your port names, e.g. seat.az=pan_acc,occupant.Fz=load,floor.az=base_acc "
+                         "(also seat.z, seat.force to report them); units are checked and converted")
+    cs.add_argument("--subject", default=None, choices=SUBJECT_NAMES, help="default M50 (an SSP: its own)")
+    cs.add_argument("--activation", default=None, choices=STATES, help="default relaxed (an SSP: its own)")
+    cs.add_argument("--step", type=float, default=None,
+                    help=f"communication step (s), default {COSIM_STEP:g} (an SSP: its own); refused above our seat's "
+                         "measured limit (" + ", ".join(f"{k} {v * 1e3:g} ms" for k, v in MAX_COSIM_STEP.items()) + ")")
+    cs.add_argument("--plot", metavar="FILE.png", default=None, help="save the joint forces, accelerations and risk")
     cs.add_argument("--duration", type=float, default=None, help="run length (s); default the pulse plus 150 ms")
     cs.add_argument("--fmu-dir", default=None,
                     help="folder written by lumbar-fmu build (default: build into a temporary folder)")

@@ -89,6 +89,18 @@ def plot_run(result: object, path: "str | Path") -> Path:
                                input_trace=traces, input_labels=labels)
 
 
+def plot_cosim(result: object, path: "str | Path") -> Path:
+    """Plot a co-simulation's ``CosimResult``: the joint forces at the communication points, the
+    floor and seat-pan accelerations, and the T12/L1 risk curve."""
+    fz = np.column_stack([result.occupant[f"{j}.Fz"] for j in JOINT_NAMES])
+    peak = float(result.occupant["T12L1.Fz_peak"][-1])
+    title = (f"{result.subject} on {result.seat_fmu or result.seat} (libcosim, {result.system.upper()}, step "
+             f"{result.step * 1e6:.0f} us), {result.pulse.name}: T12/L1 peak {peak:.0f} N")
+    return plot_loads_and_risk(result.time, fz, result.subject, peak, title, path,
+                               input_trace=[result.floor_az, result.seat_out["seat.az"]],
+                               input_labels=("floor acceleration", "seat-pan acceleration"))
+
+
 def plot_experiment(result: object, path: "str | Path") -> Path:
     """Plot a potted-spine ``ExperimentResult``."""
     title = (f"potted spine, D = {result.peak_displacement * 1e3:.2f} mm: T12/L1 peak "

@@ -28,9 +28,11 @@ def seat_line(j: dict) -> list[str]:
     s = j["seat"]
     if s["name"] == "rigid":
         return []
-    line = (f"seat {s['name']}: pan acceleration peak {s['pan_az_peak_mps2'] / C.GRAVITY:.1f} g, "
-            f"largest compression {s['max_compression_m'] * 1e2:.1f} cm, element force peak "
-            f"{s['peak_seat_force_N']:.0f} N")
+    line = f"seat {s['name']}: pan acceleration peak {s['pan_az_peak_mps2'] / C.GRAVITY:.1f} g"
+    if "max_compression_m" in s:
+        line += f", largest compression {s['max_compression_m'] * 1e2:.1f} cm"
+    if "peak_seat_force_N" in s:
+        line += f", element force peak {s['peak_seat_force_N']:.0f} N"
     if s["name"] == "stroking":
         line += f", stroke used {s['stroke_used_m'] * 1e2:.1f} cm, {s['energy_absorbed_J']:.0f} J absorbed"
     if s.get("bottomed"):
@@ -69,11 +71,14 @@ def run(j: dict, plot: str | None = None) -> str:
 def cosim(j: dict) -> str:
     """``lumbar-fmu cosim``."""
     c = j["cosim"]
-    head = (f"libcosim: {c['seat_fmu']} + LumbarSpine.fmu, {j['subject']}, {j['activation']}, floor "
+    via = ("OSP system structure" if c.get("system") != "ssp" else
+           f"SSP {c['ssp']}" if c.get("ssp") else "SSP written for the pair")
+    head = (f"libcosim ({via}): {c['seat_fmu']} + LumbarSpine.fmu, {j['subject']}, {j['activation']}, floor "
             f"pulse {j['pulse']['name']}; {c['steps']} steps of {c['step_s'] * 1e6:.0f} us in "
             f"{c['wall_s']:.2f} s ({c['realtime_factor']:.2f}x real time)")
-    return head + "\n" + loads(j["peak"], j["risk"]["T12L1"], j["subject"],
-                               _injury_lines(j) + seat_line(j))
+    tail = [f"note: {n}" for n in j.get("notes", [])] + ([f"plot: {j['plot']}"] if j.get("plot") else [])
+    return "\n".join([head, loads(j["peak"], j["risk"]["T12L1"], j["subject"], _injury_lines(j) + seat_line(j))]
+                     + tail)
 
 
 def compare_seats(j: dict) -> str:

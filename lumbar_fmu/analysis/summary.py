@@ -80,11 +80,13 @@ def seat_block(name: str, pan_az: np.ndarray, seat_z: np.ndarray | None = None,
                               "while the occupant's force on the bucket is still below its share of the "
                               "limit load (the buttock tissue is being compressed) the bucket accelerates "
                               "faster than limit_load_g")
-    if name != "rigid":
+    if name != "rigid":  # a user's seat FMU reports what its mapped ports give
         out.update({"stroke_used_m": float(np.max(stroke)) if stroke is not None else 0.0,
-                    "energy_absorbed_J": float(np.max(energy)) if energy is not None else 0.0,
-                    "max_compression_m": float(max(0.0, -np.min(seat_z))),
-                    "peak_seat_force_N": float(force_peak)})
+                    "energy_absorbed_J": float(np.max(energy)) if energy is not None else 0.0})
+        if seat_z is not None:
+            out["max_compression_m"] = float(max(0.0, -np.min(seat_z)))
+        if force_peak is not None:
+            out["peak_seat_force_N"] = float(force_peak)
         if bottomed is not None:
             out["bottomed"] = bool(bottomed)
     return out

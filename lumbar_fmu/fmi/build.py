@@ -43,9 +43,17 @@ def build_all(out_dir: "str | Path" = ".", progress: Callable | None = None, bac
 
 
 def build_lumbar_spine(out_dir: "str | Path" = ".", backend: str = "native",
+                       progress: Callable | None = None, fmi_version: str = "2.0") -> Path:
+    """Write ``LumbarSpine.fmu`` (FMI 2.0) or ``LumbarSpine_fmi3.fmu`` (FMI 3.0) into ``out_dir``."""
+    return _module().build_lumbar_spine(out_dir, backend, progress, fmi_version)
+
+
+def build_seat_fmu_ssp(seat_fmu: "str | Path", out_dir: "str | Path" = ".", mapping: "str | dict | None" = None,
+                       subject: str = "M50", activation: str = "relaxed", seat_params: dict | None = None,
                        progress: Callable | None = None) -> Path:
-    """Write ``LumbarSpine.fmu`` into ``out_dir``."""
-    return _module().build_lumbar_spine(out_dir, backend, progress)
+    """Write the SSP package that couples the user's ``seat_fmu`` to LumbarSpine.fmu into
+    ``out_dir/ssp`` (``lumbar-fmu build --ssp-with``)."""
+    return _module().build_seat_fmu_ssp(seat_fmu, out_dir, mapping, subject, activation, seat_params, progress)
 
 
 def prepare_native(jobs: list[tuple[str, str]]) -> None:
@@ -54,6 +62,6 @@ def prepare_native(jobs: list[tuple[str, str]]) -> None:
     _module().prepare_native(jobs)
 
 
-def build_seat(kind: str, out_dir: "str | Path" = ".", backend: str = "native") -> Path:
-    """Write the seat FMU of ``kind`` into ``out_dir``."""
-    return _module().build_seat(kind, out_dir, backend)
+def build_seat(kind: str, out_dir: "str | Path" = ".", backend: str = "native", fmi_version: str = "2.0") -> Path:
+    """Write the seat FMU of ``kind`` (FMI 3.0: its ``_fmi3`` twin) into ``out_dir``."""
+    return _module().build_seat(kind, out_dir, backend, None, fmi_version)

@@ -1,8 +1,9 @@
-"""The one description of a seat-plus-occupant system: which FMUs, which connections, which step.
+"""The one description of a seat-plus-occupant system: which FMUs, which connections, which step,
+which parameters.
 
-``lumbar-fmu build`` writes it as an OSP system structure (``to_osp_xml``) and as the nested FMU's
-connection table (``build/fmu_build.py``); the co-simulation (``cosim``) takes the same description
-as data, never by parsing a file back.
+``lumbar-fmu build`` writes it as an OSP system structure (``to_osp_xml``), as an SSP 1.0 package
+(``ssp.write_ssp``) and as the nested FMU's connection table (``build/fmu_build.py``); the
+co-simulation (``cosim``) takes the same description as data, never by parsing a file back.
 """
 from __future__ import annotations
 
@@ -26,12 +27,19 @@ OSP_NAMESPACE = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
 
 @dataclass(frozen=True)
 class Connection:
-    """An output of one component feeding an input of another."""
+    """An output of one component feeding an input of another: input = factor x output + offset
+    (a unit conversion; 1 and 0 when both ports share a unit)."""
 
     source: str  # component name
     output: str
     target: str
     input: str
+    factor: float = 1.0
+    offset: float = 0.0
+
+    @property
+    def converts(self) -> bool:
+        return self.factor != 1.0 or self.offset != 0.0
 
 
 @dataclass(frozen=True)
@@ -44,6 +52,16 @@ class SystemStructure:
     #: free inputs of the system: (component, input) fed by the host, e.g. the floor acceleration
     free_inputs: tuple[tuple[str, str], ...] = field(default_factory=tuple)
     description: str = ""
+    #: the free input the floor pulse drives: (component, input, factor, offset), the input taking
+    #: (a - offset) / factor for a floor acceleration a in m/s2 (factor 1, offset 0: the input is in m/s2)
+    floor: tuple[str, str, float, float] | None = None
+    #: parameter values per component (name -> value), bound as the SSP's parameter sets
+    parameters: dict[str, dict[str, object]] = field(default_factory=dict)
+    #: default stop time of the system's experiment (s)
+    stop_time: float = 0.3
+    #: a user's seat's outputs reported under our names (seat.z, seat.force): name -> (its
+    #: connector, factor, offset), SI value = factor x value + offset
+    reported: dict[str, tuple[str, float, float]] = field(default_factory=dict)
 
     def to_osp_xml(self, relative_to: Path | None = None) -> str:
         """The OSP system structure (``OspSystemStructure.xml``); FMU sources relative to the
@@ -62,6 +80,9 @@ class SystemStructure:
                           {"name": name, "source": src.as_posix(), "stepSize": repr(self.step)})
         cons = ET.SubElement(root, f"{{{OSP_NAMESPACE}}}Connections")
         for c in self.connections:
+            if c.converts:
+                raise ValueError(f"the connection {c.source}.{c.output} -> {c.target}.{c.input} converts units, "
+                                 "which an OSP system structure cannot say: write the system as SSP")
             vc = ET.SubElement(cons, f"{{{OSP_NAMESPACE}}}VariableConnection")
             ET.SubElement(vc, f"{{{OSP_NAMESPACE}}}Variable", {"simulator": c.source, "name": c.output})
             ET.SubElement(vc, f"{{{OSP_NAMESPACE}}}Variable", {"simulator": c.target, "name": c.input})
@@ -82,9 +103,11 @@ def _relative(target: Path, start: Path) -> str:
     return os.path.relpath(target, start)
 
 
-def seat_occupant(kind: str, fmu_dir: Path, step: float = COSIM_STEP) -> SystemStructure:
+def seat_occupant(kind: str, fmu_dir: Path, step: float = COSIM_STEP,
+                  parameters: dict[str, dict[str, object]] | None = None) -> SystemStructure:
     """The seat FMU of ``kind`` and LumbarSpine.fmu (both in ``fmu_dir``): seat.az -> seat.az,
-    seat.Fz -> occupant.Fz; the seat's floor.az is the system's free input."""
+    seat.Fz -> occupant.Fz; the seat's floor.az is the system's free input. ``parameters``:
+    per component (``seat``, ``occupant``) the values its parameter set binds."""
     seat = MODEL_IDENTIFIERS[kind]
     d = Path(fmu_dir)
     return SystemStructure(
@@ -94,4 +117,5 @@ def seat_occupant(kind: str, fmu_dir: Path, step: float = COSIM_STEP) -> SystemS
         step, free_inputs=(("seat", "floor.az"), ("occupant", "seat.ax")),
         description=f"{seat} (the {kind} seat) coupled to LumbarSpine (the occupant), written by "
                     "lumbar-fmu build. The floor acceleration is fed to seat.floor.az by the host "
-                    "(lumbar-fmu cosim overrides it).")
+                    "(lumbar-fmu cosim overrides it).",
+        floor=("seat", "floor.az", 1.0, 0.0), parameters=parameters or {})

@@ -36,6 +36,16 @@ UNITS = {
     "N.s/m": {"kg": 1, "s": -1},
     "1": {},
 }
+#: FMI 3.0 display units: unit -> ((name, factor), ...), the first the variables' displayUnit;
+#: display value = factor x value (standard gravity 9.80665 m/s2, ISO 80000-3)
+DISPLAY_UNITS = {
+    "m/s2": (("g", 1.0 / C.STANDARD_GRAVITY),),
+    "N": (("kN", 1e-3),),
+    "N.m": (("kN.m", 1e-3),),
+    "Pa": (("kPa", 1e-3), ("mmHg", 1.0 / 133.322387415)),
+    "m": (("mm", 1e3),),
+    "m/s": (("km/h", 3.6),),
+}
 
 
 @dataclass(frozen=True)
@@ -116,6 +126,17 @@ def lumbar_spine_variables() -> tuple[Variable, ...]:
                  "true while every joint stays inside its law's valid compression range"),
     ]
     return tuple(v)
+
+
+def lumbar_spine_arrays() -> tuple[tuple[str, str, str, tuple[str, ...]], ...]:
+    """LumbarSpine's FMI 3.0 arrays, beside the scalars FMI 2.0 hosts use: (name, description, unit,
+    the scalar outputs it gathers, T11/T12 to L5/S1)."""
+    order = ", ".join(CONTRACT_JOINTS)
+    return tuple((f"joints.{load}", f"{text} per level ({order})", unit, tuple(f"{j}.{load}" for j in CONTRACT_JOINTS))
+                 for load, unit, text in (
+                     ("Fz", "N", "axial force in the lower body's joint frame, compression positive"),
+                     ("Fx", "N", "anteroposterior shear, anterior positive"),
+                     ("My", "N.m", "flexion moment, flexion positive")))
 
 
 #: modelIdentifier of each seat FMU

@@ -151,10 +151,10 @@ def test_demo(cli_env, tmp_path):
 def test_build_writes_every_fmu_and_system(cli_env, tmp_path):
     j = json.loads(cli("build", "--out", str(tmp_path), "--json", env=cli_env).stdout)
     names = sorted(Path(f).name for f in j["fmus"])
-    assert names == sorted(["LumbarSpine.fmu", "SeatRigid.fmu", "SeatCushion.fmu", "SeatStroking.fmu",
-                            "SeatSuspension.fmu", "LumbarSpineRigid.fmu", "LumbarSpineCushion.fmu",
-                            "LumbarSpineStroking.fmu", "LumbarSpineSuspension.fmu"]
-                           + ["OspSystemStructure.xml"] * 4)
+    fmi2 = ["LumbarSpine.fmu", "SeatRigid.fmu", "SeatCushion.fmu", "SeatStroking.fmu", "SeatSuspension.fmu"]
+    systems = ["LumbarSpineRigid", "LumbarSpineCushion", "LumbarSpineStroking", "LumbarSpineSuspension"]
+    assert names == sorted(fmi2 + [n.replace(".fmu", "_fmi3.fmu") for n in fmi2] + [f"{s}.fmu" for s in systems]
+                           + [f"{s}.ssp" for s in systems] + ["OspSystemStructure.xml"] * 4)
     assert all(Path(f).is_file() for f in j["fmus"])
 
 

@@ -1,6 +1,6 @@
 """The tests' plain C FMI host (``native/host.c``): compiled with ``python -m ziglang cc`` for
-Linux and Windows, run on an FMU's binary in a process with an empty environment (``env -i``), the
-Windows one under wine."""
+Linux and Windows and for FMI 2.0 or 3.0, run on an FMU's binary in a process with an empty
+environment (``env -i``), the Windows one under wine."""
 from __future__ import annotations
 
 import shutil
@@ -14,6 +14,9 @@ from pathlib import Path
 HOST_C = Path(__file__).parent / "native" / "host.c"
 TARGETS = {"linux64": ("x86_64-linux-gnu.2.17", "host", ".so"),
            "win64": ("x86_64-windows-gnu", "host.exe", ".dll")}
+#: the binaries folder of each platform per FMI version
+FOLDERS = {"2.0": {"linux64": "linux64", "win64": "win64"},
+           "3.0": {"linux64": "x86_64-linux", "win64": "x86_64-windows"}}
 
 
 def fmi_headers() -> Path:
@@ -22,12 +25,12 @@ def fmi_headers() -> Path:
     return Path(fmpy.__file__).parent / "c-code"
 
 
-def compile_host(platform: str, out_dir: Path) -> Path:
-    """The host program for ``platform`` in ``out_dir``."""
+def compile_host(platform: str, out_dir: Path, fmi_version: str = "2.0") -> Path:
+    """The host program for ``platform`` and ``fmi_version`` in ``out_dir``."""
     target, name, _ = TARGETS[platform]
-    out = Path(out_dir) / name
+    out = Path(out_dir) / (name if fmi_version == "2.0" else name.replace("host", "host3"))
     cmd = [sys.executable, "-m", "ziglang", "cc", "-target", target, "-O2", "-std=c11", f"-I{fmi_headers()}",
-           str(HOST_C), "-o", str(out)]
+           str(HOST_C), "-o", str(out)] + ([] if fmi_version == "2.0" else ["-DFMI3"])
     if platform == "linux64":
         cmd += ["-ldl", "-lm", "-D_POSIX_C_SOURCE=200809L"]
     subprocess.run(cmd, check=True, capture_output=True, cwd=out_dir)
@@ -45,13 +48,16 @@ class Unzipped:
     model: str
     guid: str
     vr: dict[str, int]
+    fmi_version: str = "2.0"
 
     def library(self, platform: str) -> Path:
-        return self.root / "binaries" / platform / (self.model + TARGETS[platform][2])
+        return self.root / "binaries" / FOLDERS[self.fmi_version][platform] / (self.model + TARGETS[platform][2])
 
     @property
     def resources_uri(self) -> str:
-        return (self.root / "resources").as_uri()
+        """What instantiation takes: FMI 2.0 a file URI, FMI 3.0 a path ending in a separator."""
+        res = self.root / "resources"
+        return res.as_uri() if self.fmi_version == "2.0" else str(res) + "/"
 
 
 def unzip(fmu: Path, dest: Path) -> Unzipped:
@@ -61,7 +67,7 @@ def unzip(fmu: Path, dest: Path) -> Unzipped:
     with zipfile.ZipFile(fmu) as z:
         z.extractall(dest)
     return Unzipped(Path(dest), md.coSimulation.modelIdentifier, md.guid,
-                    {v.name: v.valueReference for v in md.modelVariables})
+                    {v.name: v.valueReference for v in md.modelVariables}, md.fmiVersion)
 
 
 @dataclass

@@ -2,7 +2,8 @@
 
 The host (``native/host.c``) is compiled here with ``python -m ziglang cc`` and runs in a process
 started with an empty environment (``env -i``): no Python, NumPy or Numba anywhere. Its Windows
-build runs the FMU's ``.dll`` under wine. Each adversarial call runs in its own process.
+build runs the FMU's ``.dll`` under wine. Each adversarial call runs in its own process. The FMI
+3.0 twins (``*_fmi3.fmu``) run the same scripts in the host's FMI 3.0 build (``fmi`` = 3.0).
 """
 from __future__ import annotations
 
@@ -39,8 +40,32 @@ def windows_host(native_tmp) -> Path:
 
 
 @pytest.fixture(scope="session")
+def linux_host3(native_tmp) -> Path:
+    return compile_host("linux64", native_tmp, "3.0")
+
+
+@pytest.fixture(scope="session")
 def spine(fmu_dir, native_tmp):
     return unzip(fmu_dir / "LumbarSpine.fmu", native_tmp / "LumbarSpine")
+
+
+@pytest.fixture(scope="session")
+def spine3(fmu_dir, native_tmp):
+    return unzip(fmu_dir / "LumbarSpine_fmi3.fmu", native_tmp / "LumbarSpine_fmi3")
+
+
+@pytest.fixture(params=["2.0", "3.0"])
+def fmi(request) -> str:
+    """Each FMI version in turn: the FMI 2.0 FMU with the FMI 2.0 host, its FMI 3.0 twin with the
+    FMI 3.0 host."""
+    return request.param
+
+
+@pytest.fixture()
+def host_and_spine(fmi, request):
+    if fmi == "2.0":
+        return request.getfixturevalue("linux_host"), request.getfixturevalue("spine")
+    return request.getfixturevalue("linux_host3"), request.getfixturevalue("spine3")
 
 
 def start(u, name="a", logging=1, guid=None, resources=None) -> list[str]:
@@ -70,9 +95,10 @@ def relative(a: np.ndarray, b: np.ndarray) -> float:
 
 
 @pytest.mark.parametrize("h", [1e-4, 1e-3])
-def test_c_host_with_an_empty_environment_matches_the_api(linux_host, spine, native_tmp, h):
+def test_c_host_with_an_empty_environment_matches_the_api(host_and_spine, native_tmp, h):
+    host, spine = host_and_spine
     n = int(round(0.1 / h))
-    r = run_host(linux_host, spine.library("linux64"), start(spine) + pulse_lines(spine, h, n) + ["terminate", "free"],
+    r = run_host(host, spine.library("linux64"), start(spine) + pulse_lines(spine, h, n) + ["terminate", "free"],
                  native_tmp)
     assert r.returncode == 0 and r.lines[-1] == "END", (r.lines[-5:], r.stderr)
     got = np.array([v for _, v in r.outputs()])
@@ -189,8 +215,12 @@ PROBES = {
 
 
 @pytest.mark.parametrize("probe", list(PROBES))
-def test_adversarial_calls_return_errors_and_never_kill_the_host(linux_host, spine, native_tmp, probe):
+def test_adversarial_calls_return_errors_and_never_kill_the_host(host_and_spine, fmi, native_tmp, probe):
+    # the FMI 3.0 layer refuses the same calls with the same statuses and messages (its own names)
+    linux_host, spine = host_and_spine
     lines, call, expected, words = PROBES[probe]
+    if fmi == "3.0":
+        words = words.replace("fmi2", "fmi3").replace("LumbarSpine binary", "LumbarSpine_fmi3 binary")
     vr = {"SUBJECT": spine.vr["subject"], "ACTIVATION": spine.vr["activation"], "MUSCLES": spine.vr["muscles"],
           "GRAVITY": spine.vr["gravity"], "T12L1": spine.vr["T12L1.Fz"], "SEAT_AZ": spine.vr["seat.az"],
           "SEAT_AX": spine.vr["seat.ax"]}
@@ -215,7 +245,8 @@ def test_adversarial_calls_return_errors_and_never_kill_the_host(linux_host, spi
     assert r.calls("instantiate")[-1] == ["ok"] and 100 < float(r.calls("getreal")[-1][1]) < 300
 
 
-def test_state_get_set_and_serialise_are_byte_exact(linux_host, spine, native_tmp):
+def test_state_get_set_and_serialise_are_byte_exact(host_and_spine, native_tmp):
+    linux_host, spine = host_and_spine
     run = pulse_lines(spine, 1e-3, 30)
     # a state at t = 0, the pulse; back to it, the pulse again; its serialised copy, the pulse again
     script = start(spine) + ["getstate 1"] + run + ["setstate 1"] + run + ["serialize 1", "setstate 1"] + run
@@ -227,8 +258,8 @@ def test_state_get_set_and_serialise_are_byte_exact(linux_host, spine, native_tm
     assert out[0] != out[29]  # the pulse moved the state
 
 
-def test_several_instances_in_one_process_are_independent(linux_host, spine, native_tmp):
-    u = spine
+def test_several_instances_in_one_process_are_independent(host_and_spine, native_tmp):
+    linux_host, u = host_and_spine
     solo = _one(linux_host, u, native_tmp, start(u) + pulse_lines(u, 1e-3, 60))
     f85 = [f"instantiate b {u.guid} {u.resources_uri} 1", "setup 0", "enter", f"setint {u.vr['subject']} 3",
            "exit"]

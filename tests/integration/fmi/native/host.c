@@ -1,7 +1,9 @@
-/* A plain C FMI 2.0 co-simulation host for the tests: loads an FMU's binary (dlopen / LoadLibrary)
- * and plays a script of FMI calls read from a file, printing each call's status and every log
- * message. Compiled by the tests with `python -m ziglang cc` for Linux and for Windows (run under
- * wine). No Python, no FMI library: what Simulink, Dymola or libcosim's C++ do at the C level.
+/* A plain C FMI 2.0 or 3.0 co-simulation host for the tests: loads an FMU's binary (dlopen /
+ * LoadLibrary) and plays a script of FMI calls read from a file, printing each call's status and
+ * every log message. Compiled by the tests with `python -m ziglang cc` for Linux and for Windows
+ * (run under wine), for FMI 2.0 by default and for FMI 3.0 with -DFMI3 (the same script language:
+ * `setup <t0>` then gives the start time that fmi3EnterInitializationMode takes). No Python, no FMI
+ * library: what Simulink, Dymola or libcosim's C++ do at the C level.
  *
  * usage: host <library> <script>
  * script lines (one call each; values are numbers, NULL/EMPTY stand for a NULL or "" string):
@@ -19,6 +21,8 @@
  *         byte of a genuine serialisation changed)
  *   time_instantiate <name> <guid> <resourceLocation>: instantiate + setup + enter + exit, prints
  *         "instantiate_s <seconds>"
+ *   FMI 3.0 only: getarray <vr> <n>: fmi3GetFloat64 of an array variable of n elements, prints
+ *         "getarray <status> <values...>"; eventmode: fmi3EnterEventMode
  */
 #include <math.h>
 #include <stdint.h>
@@ -49,11 +53,72 @@ static double now_s(void) {
 }
 #endif
 
-#include "fmi2FunctionTypes.h"
-
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
 #endif
+
+#ifdef FMI3
+#include <stdbool.h>
+#include "fmi3FunctionTypes.h"
+typedef fmi3Instance Comp;
+typedef fmi3FMUState FState;
+typedef fmi3Byte Byte;
+typedef fmi3Int32 Int;
+typedef fmi3Boolean Bool;
+#define WARNING_STATUS fmi3Warning
+
+static void logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {
+    (void)env;
+    printf("LOG %d %s %s %s\n", (int)status, "?", category ? category : "?", message);
+    fflush(stdout);
+}
+
+/* every FMI function the host calls: declared once, looked up once */
+#define FMI_FUNCTIONS(F)                                                                                   \
+    F(fmi3InstantiateCoSimulation) F(fmi3FreeInstance) F(fmi3EnterInitializationMode)                      \
+    F(fmi3ExitInitializationMode) F(fmi3Terminate) F(fmi3Reset) F(fmi3SetFloat64) F(fmi3GetFloat64)       \
+    F(fmi3SetInt32) F(fmi3GetInt32) F(fmi3SetBoolean) F(fmi3GetBoolean) F(fmi3DoStep)                     \
+    F(fmi3GetFMUState) F(fmi3SetFMUState) F(fmi3FreeFMUState) F(fmi3SerializedFMUStateSize)              \
+    F(fmi3SerializeFMUState) F(fmi3DeserializeFMUState) F(fmi3SetDebugLogging) F(fmi3EnterEventMode)
+#define DECLARE(name) static name##TYPE *name;
+FMI_FUNCTIONS(DECLARE)
+
+static double t_start = 0.0;
+static int do_step(Comp c, double t, double h) {
+    fmi3Boolean event = fmi3False, terminate = fmi3False, early = fmi3False;
+    fmi3Float64 last = 0.0;
+    return fmi3DoStep(c, t, h, fmi3True, &event, &terminate, &early, &last);
+}
+#define INSTANTIATE(a, b, d, k) \
+    fmi3InstantiateCoSimulation(a, b, d, fmi3False, k, fmi3False, fmi3False, NULL, 0, NULL, logger, NULL)
+#define SETUP(c, t) ((void)(c), t_start = (t), 0)
+#define ENTER(c) fmi3EnterInitializationMode(c, fmi3False, 0.0, t_start, fmi3False, 0.0)
+#define EXIT(c) fmi3ExitInitializationMode(c)
+#define TERMINATE(c) fmi3Terminate(c)
+#define RESET(c) fmi3Reset(c)
+#define LOGGING(c, k) fmi3SetDebugLogging(c, k, 0, NULL)
+#define FREE(c) fmi3FreeInstance(c)
+#define SETREAL(c, vr, x) fmi3SetFloat64(c, vr, 1, x, 1)
+#define GETREAL(c, vr, x) fmi3GetFloat64(c, vr, 1, x, 1)
+#define SETINT(c, vr, x) fmi3SetInt32(c, vr, 1, x, 1)
+#define GETINT(c, vr, x) fmi3GetInt32(c, vr, 1, x, 1)
+#define SETBOOL(c, vr, x) fmi3SetBoolean(c, vr, 1, x, 1)
+#define GETBOOL(c, vr, x) fmi3GetBoolean(c, vr, 1, x, 1)
+#define DOSTEP(c, t, h) do_step(c, t, h)
+#define GETSTATE fmi3GetFMUState
+#define SETSTATE fmi3SetFMUState
+#define FREESTATE fmi3FreeFMUState
+#define STATESIZE fmi3SerializedFMUStateSize
+#define SERIALIZE fmi3SerializeFMUState
+#define DESERIALIZE fmi3DeserializeFMUState
+#else
+#include "fmi2FunctionTypes.h"
+typedef fmi2Component Comp;
+typedef fmi2FMUstate FState;
+typedef fmi2Byte Byte;
+typedef fmi2Integer Int;
+typedef fmi2Boolean Bool;
+#define WARNING_STATUS fmi2Warning
 
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
                    fmi2String message, ...) {
@@ -77,6 +142,30 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 #define DECLARE(name) static name##TYPE *name;
 FMI_FUNCTIONS(DECLARE)
 
+static const fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+#define INSTANTIATE(a, b, d, k) fmi2Instantiate(a, fmi2CoSimulation, b, d, &cb, fmi2False, k)
+#define SETUP(c, t) fmi2SetupExperiment(c, fmi2False, 0.0, t, fmi2False, 0.0)
+#define ENTER(c) fmi2EnterInitializationMode(c)
+#define EXIT(c) fmi2ExitInitializationMode(c)
+#define TERMINATE(c) fmi2Terminate(c)
+#define RESET(c) fmi2Reset(c)
+#define LOGGING(c, k) fmi2SetDebugLogging(c, k, 0, NULL)
+#define FREE(c) fmi2FreeInstance(c)
+#define SETREAL(c, vr, x) fmi2SetReal(c, vr, 1, x)
+#define GETREAL(c, vr, x) fmi2GetReal(c, vr, 1, x)
+#define SETINT(c, vr, x) fmi2SetInteger(c, vr, 1, x)
+#define GETINT(c, vr, x) fmi2GetInteger(c, vr, 1, x)
+#define SETBOOL(c, vr, x) fmi2SetBoolean(c, vr, 1, x)
+#define GETBOOL(c, vr, x) fmi2GetBoolean(c, vr, 1, x)
+#define DOSTEP(c, t, h) fmi2DoStep(c, t, h, fmi2True)
+#define GETSTATE fmi2GetFMUstate
+#define SETSTATE fmi2SetFMUstate
+#define FREESTATE fmi2FreeFMUstate
+#define STATESIZE fmi2SerializedFMUstateSize
+#define SERIALIZE fmi2SerializeFMUstate
+#define DESERIALIZE fmi2DeSerializeFMUstate
+#endif
+
 static const char *arg_string(const char *s) {
     if (strcmp(s, "NULL") == 0) return NULL;
     if (strcmp(s, "EMPTY") == 0) return "";
@@ -89,10 +178,9 @@ static void said(const char *what, int status) {
 }
 
 int main(int argc, char **argv) {
-    static const fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
-    fmi2Component slots[4] = {0}, c = NULL;
+    Comp slots[4] = {0}, c = NULL;
     int slot = 0;
-    fmi2FMUstate states[8] = {0};
+    FState states[8] = {0};
     char line[8192];
     FILE *script;
     void *lib;
@@ -130,69 +218,69 @@ int main(int argc, char **argv) {
             c = slots[slot];
             said("use", k);
         } else if (strcmp(cmd, "instantiate") == 0 && sscanf(line, "%*s %4095s %4095s %4095s %d", a, b, d, &k) == 4) {
-            c = fmi2Instantiate(a, fmi2CoSimulation, arg_string(b), arg_string(d), &cb, fmi2False, k);
+            c = INSTANTIATE(a, arg_string(b), arg_string(d), k);
             printf("instantiate %s\n", c ? "ok" : "NULL");
         } else if (strcmp(cmd, "time_instantiate") == 0 && sscanf(line, "%*s %4095s %4095s %4095s", a, b, d) == 3) {
             double t0 = now_s(), t1;
             int s;
-            c = fmi2Instantiate(a, fmi2CoSimulation, arg_string(b), arg_string(d), &cb, fmi2False, 0);
+            c = INSTANTIATE(a, arg_string(b), arg_string(d), 0);
             if (!c) {
                 printf("instantiate NULL\n");
                 continue;
             }
-            s = fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
-            s |= fmi2EnterInitializationMode(c);
-            s |= fmi2ExitInitializationMode(c);
+            s = SETUP(c, 0.0);
+            s |= ENTER(c);
+            s |= EXIT(c);
             t1 = now_s();
             printf("instantiate_s %.9f status %d\n", t1 - t0, s);
         } else if (strcmp(cmd, "setup") == 0 && sscanf(line, "%*s %lf", &x) == 1) {
-            said("setup", fmi2SetupExperiment(c, fmi2False, 0.0, x, fmi2False, 0.0));
+            said("setup", SETUP(c, x));
         } else if (strcmp(cmd, "enter") == 0) {
-            said("enter", fmi2EnterInitializationMode(c));
+            said("enter", ENTER(c));
         } else if (strcmp(cmd, "exit") == 0) {
-            said("exit", fmi2ExitInitializationMode(c));
+            said("exit", EXIT(c));
         } else if (strcmp(cmd, "terminate") == 0) {
-            said("terminate", fmi2Terminate(c));
+            said("terminate", TERMINATE(c));
         } else if (strcmp(cmd, "reset") == 0) {
-            said("reset", fmi2Reset(c));
+            said("reset", RESET(c));
         } else if (strcmp(cmd, "logging") == 0 && sscanf(line, "%*s %d", &k) == 1) {
-            said("logging", fmi2SetDebugLogging(c, k, 0, NULL));
+            said("logging", LOGGING(c, k));
         } else if (strcmp(cmd, "free") == 0) {
-            fmi2FreeInstance(c);
+            FREE(c);
             c = NULL;
             said("free", 0);
         } else if (strcmp(cmd, "setreal") == 0 && sscanf(line, "%*s %u %lf", &vr, &x) == 2) {
-            said("setreal", fmi2SetReal(c, &vr, 1, &x));
+            said("setreal", SETREAL(c, &vr, &x));
         } else if (strcmp(cmd, "setint") == 0 && sscanf(line, "%*s %u %d", &vr, &k) == 2) {
-            fmi2Integer v = k;
-            said("setint", fmi2SetInteger(c, &vr, 1, &v));
+            Int v = k;
+            said("setint", SETINT(c, &vr, &v));
         } else if (strcmp(cmd, "setbool") == 0 && sscanf(line, "%*s %u %d", &vr, &k) == 2) {
-            fmi2Boolean v = k;
-            said("setbool", fmi2SetBoolean(c, &vr, 1, &v));
+            Bool v = k;
+            said("setbool", SETBOOL(c, &vr, &v));
         } else if (strcmp(cmd, "getreal") == 0 && sscanf(line, "%*s %u", &vr) == 1) {
-            int s = fmi2GetReal(c, &vr, 1, &x);
+            int s = GETREAL(c, &vr, &x);
             printf("getreal %d %.17g\n", s, x);
         } else if (strcmp(cmd, "getint") == 0 && sscanf(line, "%*s %u", &vr) == 1) {
-            fmi2Integer v = 0;
-            int s = fmi2GetInteger(c, &vr, 1, &v);
+            Int v = 0;
+            int s = GETINT(c, &vr, &v);
             printf("getint %d %d\n", s, (int)v);
         } else if (strcmp(cmd, "getbool") == 0 && sscanf(line, "%*s %u", &vr) == 1) {
-            fmi2Boolean v = 0;
-            int s = fmi2GetBoolean(c, &vr, 1, &v);
+            Bool v = 0;
+            int s = GETBOOL(c, &vr, &v);
             printf("getbool %d %d\n", s, (int)v);
         } else if (strcmp(cmd, "step") == 0 && sscanf(line, "%*s %lf %lf", &x, &y) == 2) {
-            said("step", fmi2DoStep(c, x, y, fmi2True));
+            said("step", DOSTEP(c, x, y));
         } else if (strcmp(cmd, "pulse") == 0 &&
                    sscanf(line, "%*s %u %u %lf %d %lf %lf", &vr, &vr2, &x, &n, &y, &z) == 6) {
             for (int i = 0; i < n; i++) {
                 double t = i * x, a_in = t < z ? y * sin(M_PI * t / z) : 0.0, out = 0;
-                int s = fmi2SetReal(c, &vr, 1, &a_in);
-                s |= fmi2DoStep(c, t, x, fmi2True);
-                if (s > fmi2Warning) {
+                int s = SETREAL(c, &vr, &a_in);
+                s |= DOSTEP(c, t, x);
+                if (s > WARNING_STATUS) {
                     printf("pulse_failed %d at %d\n", s, i);
                     break;
                 }
-                fmi2GetReal(c, &vr2, 1, &out);
+                GETREAL(c, &vr2, &out);
                 printf("out %.17g %.17g\n", (i + 1) * x, out);
             }
             fflush(stdout);
@@ -201,47 +289,57 @@ int main(int argc, char **argv) {
             int bad = 0;
             for (int i = 0; i < n; i++) {
                 double t = i * x, a_in = t < 0.05 ? 98.0665 * sin(M_PI * t / 0.05) : 0.0;
-                fmi2SetReal(c, &vr, 1, &a_in);
-                bad |= fmi2DoStep(c, t, x, fmi2True) > fmi2Warning;
+                SETREAL(c, &vr, &a_in);
+                bad |= DOSTEP(c, t, x) > WARNING_STATUS;
             }
             t1 = now_s();
             printf("bench %.9e bad %d\n", (t1 - t0) / n, bad);
         } else if (strcmp(cmd, "getstate") == 0 && sscanf(line, "%*s %d", &k) == 1 && k >= 0 && k < 8) {
-            said("getstate", fmi2GetFMUstate(c, &states[k]));
+            said("getstate", GETSTATE(c, &states[k]));
         } else if (strcmp(cmd, "setstate") == 0 && sscanf(line, "%*s %d", &k) == 1 && k >= 0 && k < 8) {
-            said("setstate", fmi2SetFMUstate(c, states[k]));
+            said("setstate", SETSTATE(c, states[k]));
         } else if (strcmp(cmd, "freestate") == 0 && sscanf(line, "%*s %d", &k) == 1 && k >= 0 && k < 8) {
-            said("freestate", fmi2FreeFMUstate(c, &states[k]));
+            said("freestate", FREESTATE(c, &states[k]));
         } else if (strcmp(cmd, "serialize") == 0 && sscanf(line, "%*s %d", &k) == 1 && k >= 0 && k < 8) {
             size_t size = 0;
-            int s = fmi2SerializedFMUstateSize(c, states[k], &size);
-            fmi2Byte *buf = (fmi2Byte *)malloc(size ? size : 1);
-            s |= fmi2SerializeFMUstate(c, states[k], buf, size);
-            fmi2FreeFMUstate(c, &states[k]);
-            s |= fmi2DeSerializeFMUstate(c, buf, size, &states[k]);
+            int s = STATESIZE(c, states[k], &size);
+            Byte *buf = (Byte *)malloc(size ? size : 1);
+            s |= SERIALIZE(c, states[k], buf, size);
+            FREESTATE(c, &states[k]);
+            s |= DESERIALIZE(c, buf, size, &states[k]);
             free(buf);
             printf("serialize %d %zu\n", s, size);
         } else if (strcmp(cmd, "deserialize") == 0 && sscanf(line, "%*s %d %4095s", &k, a) == 2 && k >= 0 && k < 8) {
             size_t size = 0;
-            fmi2FMUstate tmp = NULL;
-            fmi2Byte *buf;
+            FState tmp = NULL;
+            Byte *buf;
             int s;
-            fmi2GetFMUstate(c, &tmp);
-            fmi2SerializedFMUstateSize(c, tmp, &size);
-            buf = (fmi2Byte *)malloc(size);
-            fmi2SerializeFMUstate(c, tmp, buf, size);
-            fmi2FreeFMUstate(c, &tmp);
+            GETSTATE(c, &tmp);
+            STATESIZE(c, tmp, &size);
+            buf = (Byte *)malloc(size);
+            SERIALIZE(c, tmp, buf, size);
+            FREESTATE(c, &tmp);
             if (strcmp(a, "garbage") == 0) {
                 srand(7);
-                for (size_t i = 0; i < size; i++) buf[i] = (fmi2Byte)(rand() & 0xff);
+                for (size_t i = 0; i < size; i++) buf[i] = (Byte)(rand() & 0xff);
             } else if (strcmp(a, "truncated") == 0) {
                 size -= 9;
             } else {
                 buf[size / 2] ^= 0x10;
             }
-            s = fmi2DeSerializeFMUstate(c, buf, size, &states[k]);
+            s = DESERIALIZE(c, buf, size, &states[k]);
             free(buf);
             printf("deserialize %d\n", s);
+#ifdef FMI3
+        } else if (strcmp(cmd, "getarray") == 0 && sscanf(line, "%*s %u %d", &vr, &n) == 2 && n > 0 && n <= 64) {
+            double v[64];
+            int s = fmi3GetFloat64(c, &vr, 1, v, (size_t)n);
+            printf("getarray %d", s);
+            for (int i = 0; i < n && s == fmi3OK; i++) printf(" %.17g", v[i]);
+            printf("\n");
+        } else if (strcmp(cmd, "eventmode") == 0) {
+            said("eventmode", fmi3EnterEventMode(c));
+#endif
         } else {
             printf("BADLINE %s", line);
         }
