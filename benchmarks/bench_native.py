@@ -7,7 +7,8 @@ Run: python benchmarks/bench_native.py
 - the C host (tests/integration/fmi/native/host.c, compiled with ziglang) in a fresh process with
   an empty environment: fmi2Instantiate ... fmi2ExitInitializationMode, five times;
 - full model (M50, relaxed, muscles and IAP) in the C host: 300 ms at 1 ms and 0.1 ms communication
-  steps, the FMI 2.0 FMU and its FMI 3.0 twin (the host's FMI 3.0 build); the FMI overhead per doStep: a run of one internal step per doStep against the same internal
+  steps, the FMI 2.0 FMU and its FMI 3.0 twin (the host's FMI 3.0 build); the FMI overhead per
+  doStep: a run of one internal step per doStep against the same internal
   steps in one doStep;
 - fmpy.simulate_fmu, 300 ms at 1 ms; libcosim, stroking seat + occupant at 0.1 ms.
 Targets (issue 10): build <= 60 s; cold start <= 50 ms; overhead <= 0.5 us; C host >= 50x real time;
@@ -50,7 +51,8 @@ def main() -> None:
     os.environ["LUMBAR_FMU_CACHE"] = str(tmp / "cache")
     numba_warm, _ = timed(lambda: build_all(tmp / "numba_warm"))
     warm, _ = timed(lambda: build_all(tmp / "fmus"))
-    print(f"lumbar-fmu build, every FMU (5 FMUs x linux64 + win64, OSP structures, 4 nested FMUs): "
+    print(f"lumbar-fmu build, every FMU (5 FMUs and their FMI 3.0 twins x linux64 + win64, OSP structures, 4 SSP "
+          f"packages, 4 nested FMUs): "
           f"{cold:.1f} s cold (empty Numba and object caches), {numba_warm:.1f} s with Numba's cache filled, "
           f"{warm:.1f} s with the compiled engines cached too; target <= 60 s")
     fmus = tmp / "fmus"

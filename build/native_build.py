@@ -20,6 +20,7 @@ import sys
 import tempfile
 import uuid
 import zipfile
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from xml.dom.minidom import parseString
@@ -390,14 +391,17 @@ def build_native(fmu: NativeFmu, out_dir: Path, progress=None, platforms=tuple(P
     with tempfile.TemporaryDirectory(prefix="lumbar_fmu_native_") as tmp:
         tmp = Path(tmp)
         (tmp / "model.h").write_text(model_header(fmu, guid, n_model, fmi_version), encoding="utf-8")
-        libs = {}
         layer = C_LAYERS[fmi_version]
-        for platform in platforms:
-            say(f"{model_id}: linking {platform} (FMI {fmi_version})")
-            lib = tmp / platform / (model_id + PLATFORMS[platform][1])
-            lib.parent.mkdir()
-            link(platform, [layer, stubs], objects[platform], [tmp, NATIVE, fmi_headers()], lib, defines)
-            libs[platform] = lib
+        libs = {p: tmp / p / (model_id + PLATFORMS[p][1]) for p in platforms}
+        say(f"{model_id}: linking {', '.join(platforms)} (FMI {fmi_version})")
+
+        def link_one(platform: str) -> None:
+            libs[platform].parent.mkdir()
+            link(platform, [layer, stubs], objects[platform], [tmp, NATIVE, fmi_headers()], libs[platform], defines)
+
+        # the platforms' links are separate compiler processes: side by side on two cores
+        with ThreadPoolExecutor(max(1, len(platforms))) as pool:
+            list(pool.map(link_one, platforms))
         fmu_path = out_dir / f"{model_id}.fmu"
         part = fmu_path.with_suffix(".part")
         # stored, not deflated: a host unzips the FMU at every load (fmpy: each simulate_fmu call),

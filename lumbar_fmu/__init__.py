@@ -11,8 +11,9 @@ Python API::
     compare_seats("faa-27.562-b1").to_json()
     build_all("fmus")                                  # LumbarSpine.fmu, the seat FMUs, ...
 
-With the ``cosim`` extra: ``cosim`` (libcosim); with the ``studies`` extra: ``run_cases``,
-``execute``, ``sensitivity``, ``sweep`` (Dask). Every error derives from ``LumbarFmuError``.
+With the ``cosim`` extra: ``cosim``, ``cosim_ssp``, ``cosim_seat_fmu`` (libcosim); with the
+``studies`` extra: ``run_cases``, ``execute``, ``sensitivity``, ``sweep`` (Dask). Every error
+derives from ``LumbarFmuError``.
 """
 from .errors import (
     ActivationError, BuildError, CaseError, CosimError, EquilibriumError, InputError,
@@ -28,6 +29,7 @@ from .version import __version__
 
 #: what needs an extra, imported on first use: name -> (module, extra)
 _LAZY = {"cosim": ("lumbar_fmu.fmi.cosim", "cosim"), "CosimResult": ("lumbar_fmu.fmi.cosim", "cosim"),
+         "cosim_ssp": ("lumbar_fmu.fmi.cosim", "cosim"), "cosim_seat_fmu": ("lumbar_fmu.fmi.cosim", "cosim"),
          "run_cases": ("lumbar_fmu.studies.batch", "studies"),
          "execute": ("lumbar_fmu.studies.execution", "studies"),
          "sensitivity": ("lumbar_fmu.studies.sensitivity", "studies"),
@@ -60,6 +62,8 @@ __all__ = [
     "build_seat",
     "compare_seats",
     "cosim",
+    "cosim_seat_fmu",
+    "cosim_ssp",
     "execute",
     "parse_pulse",
     "run",

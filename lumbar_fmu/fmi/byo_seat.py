@@ -118,6 +118,18 @@ def check_seat_fmu(seat_fmu: "str | Path", mapping: "str | dict | None" = None
     return found, notes
 
 
+def _typed(name: str, value: object, type_: str) -> object:
+    """``value`` as the parameter's type takes it (a parameter set of the wrong type is dropped by
+    libcosim with only a warning, so it is converted, or refused, here)."""
+    if type_ == "Real":
+        return float(value)
+    if type_ == "Integer" and float(value) == int(float(value)):
+        return int(float(value))
+    if type_ == "Boolean" and float(value) in (0.0, 1.0):
+        return bool(float(value))
+    raise CosimError(f"--seat-param {name}={value}: the seat FMU's {name} is {type_}, which {value!r} is not")
+
+
 def seat_fmu_system(seat_fmu: "str | Path", occupant_fmu: "str | Path", mapping: "str | dict | None" = None,
                     step: float = COSIM_STEP, occupant: dict | None = None, seat: dict | None = None
                     ) -> tuple[SystemStructure, list[str]]:
@@ -129,10 +141,12 @@ def seat_fmu_system(seat_fmu: "str | Path", occupant_fmu: "str | Path", mapping:
     notes."""
     ports, notes = check_seat_fmu(seat_fmu, mapping)
     _, _, their_ports = ports_of(seat_fmu)
-    for name in seat or {}:
+    typed = {}
+    for name, value in (seat or {}).items():
         if name not in their_ports or their_ports[name].causality != "parameter":
             raise CosimError(f"--seat-param {name}: the seat FMU has no parameter {name!r} (its parameters: "
                              f"{', '.join(n for n, p in their_ports.items() if p.causality == 'parameter') or 'none'})")
+        typed[name] = _typed(name, value, their_ports[name].type)
     az, a_f, a_o = ports["seat.az"]
     fz, f_f, f_o = ports["occupant.Fz"]
     floor, fl_f, fl_o = ports["floor.az"]
@@ -144,6 +158,6 @@ def seat_fmu_system(seat_fmu: "str | Path", occupant_fmu: "str | Path", mapping:
         description=f"the seat FMU {Path(seat_fmu).name} coupled to LumbarSpine (the occupant), written by "
                     "lumbar-fmu: the floor acceleration drives the seat's floor input",
         floor=("seat", floor, fl_f, fl_o),
-        parameters={"occupant": dict(occupant or {}), "seat": dict(seat or {})},
+        parameters={"occupant": dict(occupant or {}), "seat": typed},
         reported={k: v for k, v in ports.items() if k in ("seat.z", "seat.force")})
     return system, notes

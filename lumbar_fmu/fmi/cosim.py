@@ -260,6 +260,7 @@ def cosim_ssp(ssp: "str | Path", pulse: "str | Pulse" = "faa-25.562-b1", *, step
         _check_step(step)
         if check_step and kind in MAX_COSIM_STEP:
             _check_seat_step(kind, step)
+        _check_bindings(system)
         p = parse_pulse(pulse)
         fl = _floor_of(system, seat, floor)
         system = replace(system, step=step, floor=fl)
@@ -281,6 +282,19 @@ def cosim_ssp(ssp: "str | Path", pulse: "str | Pulse" = "faa-25.562-b1", *, step
         if ex is None:
             raise CosimError(f"libcosim could not load {ssp} (run it with the libcosim log on to see why)")
         return _execute(ex, system, p, step, duration, initial, kind, "ssp", occ, seat, ssp=str(ssp))
+
+
+def _check_bindings(system) -> None:
+    """Every parameter an SSP binds names a parameter or input of its component's FMU (libcosim
+    drops the others with only a warning: say so instead)."""
+    from .ssp import ports_of
+
+    for comp, bound in system.parameters.items():
+        ports = ports_of(system.components[comp])[2]
+        bad = [n for n in bound if n not in ports or ports[n].causality not in ("parameter", "input")]
+        if bad:
+            raise CosimError(f"the SSP binds {', '.join(f'{comp}.{n}' for n in bad)}, which {comp}'s FMU "
+                             f"({Path(system.components[comp]).name}) has no parameter or input of that name")
 
 
 def _subject_name(code: int) -> str:

@@ -111,6 +111,8 @@ def test_a_seat_fmu_without_the_ports_is_refused_with_what_is_missing(fmu_dir, p
         check_seat_fmu(pan_seat, MAP + ",seat.vz=x")
     with pytest.raises(CosimError, match="has no parameter 'spring'"):
         cosim_seat_fmu(pan_seat, mapping=MAP, fmu_dir=fmu_dir, seat_params={"spring": 1.0})
+    with pytest.raises(CosimError, match="extrapolate_occupant_force is Boolean, which 0.5 is not"):
+        cosim_seat_fmu(fmu_dir / "SeatRigid.fmu", fmu_dir=fmu_dir, seat_params={"extrapolate_occupant_force": 0.5})
     # FMI 3.0 seats: libcosim runs FMI 1.0 and 2.0
     with pytest.raises(CosimError, match="is FMI 3.0: libcosim runs FMI 1.0 and 2.0"):
         check_seat_fmu(fmu_dir / "SeatSuspension_fmi3.fmu")
@@ -125,3 +127,16 @@ def test_ports_without_units_are_taken_as_si_and_noted(tmp_path):
     assert ports["seat.az"] == ("pan_acc", 1.0, 0.0)
     assert "pan_acc (seat.az) declares no unit: taken as m/s2" in notes
     assert len(notes) == 4
+
+
+def test_our_own_seat_fmu_through_the_byo_path_is_the_osp_path(fmu_dir):
+    # SeatSuspension.fmu has our port names (no --map): coupled as a user's seat, with its static
+    # load and its boolean parameter bound through the pair's parameter set, it is cosim --seat
+    from lumbar_fmu.fmi.cosim import cosim
+
+    a = cosim_seat_fmu(fmu_dir / "SeatSuspension.fmu", "halfsine:10g:50ms", fmu_dir=fmu_dir,
+                       seat_params={"occupant_static_load": static_seat_force("M50", "relaxed"),
+                                    "extrapolate_occupant_force": 1}).to_json()
+    b = cosim("halfsine:10g:50ms", "suspension", fmu_dir=fmu_dir).to_json()
+    assert a["peak"]["T12L1"]["Fz"] == pytest.approx(b["peak"]["T12L1"]["Fz"], rel=1e-9)
+    assert a["seat"]["name"] == "suspension"

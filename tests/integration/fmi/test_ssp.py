@@ -132,6 +132,12 @@ def test_bad_ssp_files_are_refused_clearly(fmu_dir, tmp_path):
                         if name == SSD_NAME else data)
     with pytest.raises(CosimError, match="0 LumbarSpine components"):
         cosim_ssp(no_occupant)
+    # a binding of a name the FMU does not have is refused, not dropped
+    typo = _edit(ssp_of(fmu_dir, "rigid"), tmp_path / "typo.ssp",
+                 lambda name, data: parameter_set("occupant", {"subjekt": 3}) if name == "resources/occupant.ssv"
+                 else data)
+    with pytest.raises(CosimError, match=r"binds occupant.subjekt, which occupant's FMU \(LumbarSpine.fmu\) has no"):
+        cosim_ssp(typo)
 
 
 def test_cli_cosim_ssp_json_and_plot(fmu_dir, cli_env, tmp_path):
