@@ -70,6 +70,13 @@ def _conversion(ours: str, port: Port, notes: list[str]) -> tuple[float, float] 
     return port.factor, port.offset
 
 
+def _names(names: list[str], most: int = 12) -> str:
+    """Up to ``most`` names, then how many there are in all."""
+    if not names:
+        return "none"
+    return ", ".join(names[:most]) + (f", ... ({len(names)} in all)" if len(names) > most else "")
+
+
 def check_seat_fmu(seat_fmu: "str | Path", mapping: "str | dict | None" = None
                    ) -> tuple[dict[str, tuple[str, float, float]], list[str]]:
     """The seat FMU's ports by our names -> (its name, factor, offset to SI), and notes (units
@@ -90,8 +97,7 @@ def check_seat_fmu(seat_fmu: "str | Path", mapping: "str | dict | None" = None
         raise CosimError(f"seat FMU {path.name} is FMI {version}: libcosim runs FMI 1.0 and 2.0 co-simulation FMUs; "
                          "export the seat as FMI 2.0")
     problems, notes, found = [], [], {}
-    inputs = ", ".join(n for n, p in ports.items() if p.causality == "input") or "none"
-    outputs = ", ".join(n for n, p in ports.items() if p.causality == "output") or "none"
+    inputs, outputs = (_names([n for n, p in ports.items() if p.causality == c]) for c in ("input", "output"))
     for ours, (causality, unit, _, what, required) in SEAT_PORTS.items():
         theirs = mapping.get(ours, ours)
         port = ports.get(theirs)

@@ -36,6 +36,7 @@ from ..parameters.constants import RUN_TAIL
 from ..parameters.subjects import get_subject
 from ..solve.simulation import Simulation
 from .structure import COSIM_STEP, MAX_COSIM_STEP, seat_occupant
+from .system_roles import check_bindings, floor_input, roles, seat_kind
 from .variables import MODEL_IDENTIFIERS, lumbar_spine_variables, output_names, seat_variables
 
 __all__ = ["COSIM_STEP", "CosimError", "CosimResult", "cosim", "cosim_seat_fmu", "cosim_ssp", "static_seat_force",
@@ -205,39 +206,6 @@ def _quiet() -> None:
     log_output_level(CosimLogLevel.ERROR)
 
 
-def _roles(system) -> tuple[str, str, dict[str, tuple[str, float, float]]]:
-    """(occupant component, seat component, the seat's ports by our names -> (its name, factor,
-    offset to SI)) of a system: the occupant is the LumbarSpine FMU, the seat the component that
-    drives its seat.az."""
-    from .ssp import ports_of
-
-    models = {c: ports_of(path) for c, path in system.components.items()}
-    occupants = [c for c, (_, model, _) in models.items() if model == "LumbarSpine"]
-    if len(occupants) != 1:
-        raise CosimError(f"the system has {len(occupants)} LumbarSpine components ({', '.join(occupants) or 'none'}; "
-                         f"components: {', '.join(f'{c} ({m[1]})' for c, m in models.items())}): one is needed")
-    occ = occupants[0]
-    feeds = [c for c in system.connections if c.target == occ and c.input == "seat.az"]
-    if len(feeds) != 1:
-        raise CosimError(f"nothing drives the occupant's seat.az: the system needs one connection from the seat's "
-                         f"pan acceleration to {occ}.seat.az")
-    seat = feeds[0].source
-    ports = {"seat.az": (feeds[0].output, feeds[0].factor, feeds[0].offset)}
-    _, model, seat_ports = models[seat]
-    if model in MODEL_IDENTIFIERS.values():  # ours: every output under its own name
-        ports.update({name: (name, 1.0, 0.0) for name, port in seat_ports.items()
-                      if port.causality == "output" and port.type == "Real"})
-    return occ, seat, ports
-
-
-def _seat_kind(system, seat: str) -> str:
-    from .ssp import ports_of
-
-    model = ports_of(system.components[seat])[1]
-    kinds = {m: k for k, m in MODEL_IDENTIFIERS.items()}
-    return kinds.get(model, model)
-
-
 def cosim_ssp(ssp: "str | Path", pulse: "str | Pulse" = "faa-25.562-b1", *, step: float | None = None,
               duration: float | None = None, subject: "str | int | None" = None,
               activation: str | None = None, floor: str | None = None, check_step: bool = True) -> CosimResult:
@@ -254,15 +222,15 @@ def cosim_ssp(ssp: "str | Path", pulse: "str | Pulse" = "faa-25.562-b1", *, step
 
     with tempfile.TemporaryDirectory(prefix="lumbar_fmu_ssp_") as tmp:
         system = read_ssp(ssp, tmp)
-        occ, seat, _ = _roles(system)
-        kind = _seat_kind(system, seat)
+        occ, seat, _ = roles(system)
+        kind = seat_kind(system, seat)
         step = system.step if step is None else float(step)
         _check_step(step)
         if check_step and kind in MAX_COSIM_STEP:
             _check_seat_step(kind, step)
-        _check_bindings(system)
+        check_bindings(system)
         p = parse_pulse(pulse)
-        fl = _floor_of(system, seat, floor)
+        fl = floor_input(system, seat, floor)
         system = replace(system, step=step, floor=fl)
         # libcosim applies the SSP's parameter sets itself; only what the caller overrides is set here
         bound = system.parameters.get(occ, {})
@@ -284,19 +252,6 @@ def cosim_ssp(ssp: "str | Path", pulse: "str | Pulse" = "faa-25.562-b1", *, step
         return _execute(ex, system, p, step, duration, initial, kind, "ssp", occ, seat, ssp=str(ssp))
 
 
-def _check_bindings(system) -> None:
-    """Every parameter an SSP binds names a parameter or input of its component's FMU (libcosim
-    drops the others with only a warning: say so instead)."""
-    from .ssp import ports_of
-
-    for comp, bound in system.parameters.items():
-        ports = ports_of(system.components[comp])[2]
-        bad = [n for n in bound if n not in ports or ports[n].causality not in ("parameter", "input")]
-        if bad:
-            raise CosimError(f"the SSP binds {', '.join(f'{comp}.{n}' for n in bad)}, which {comp}'s FMU "
-                             f"({Path(system.components[comp]).name}) has no parameter or input of that name")
-
-
 def _subject_name(code: int) -> str:
     return get_subject(int(code)).name
 
@@ -307,33 +262,6 @@ def _activation_name(code: int) -> str:
         raise CosimError(f"the SSP sets the occupant's activation to {code}: this runner takes "
                          f"{', '.join(f'{c} ({n})' for n, c in _CODES.items())}")
     return names[int(code)]
-
-
-def _floor_of(system, seat: str, floor: str | None) -> tuple[str, str, float, float]:
-    """The free input the floor pulse drives: ``floor`` (ELEMENT.CONNECTOR, in m/s2) when given,
-    else the SSP's annotation, else an unconnected input named floor.az."""
-    from .ssp import ports_of
-
-    if floor is not None:
-        comp, _, port = floor.partition(".")
-        if comp not in system.components or not port:
-            raise CosimError(f"--floor {floor!r}: give ELEMENT.CONNECTOR, ELEMENT one of "
-                             f"{', '.join(system.components)}")
-        ports = ports_of(system.components[comp])[2]
-        if port not in ports or ports[port].causality != "input":
-            raise CosimError(f"--floor {floor!r}: {comp} has no input {port!r} (its inputs: "
-                             f"{', '.join(n for n, q in ports.items() if q.causality == 'input')})")
-        return comp, port, 1.0, 0.0
-    if system.floor is not None:
-        return system.floor
-    connected = {(c.target, c.input) for c in system.connections}
-    free = [(comp, name) for comp, path in system.components.items()
-            for name, q in ports_of(path)[2].items()
-            if q.causality == "input" and name == "floor.az" and (comp, name) not in connected]
-    if len(free) != 1:
-        raise CosimError("the SSP names no floor input (no lumbar-fmu annotation and no single unconnected input "
-                         "floor.az): give it with --floor ELEMENT.CONNECTOR")
-    return free[0][0], free[0][1], 1.0, 0.0
 
 
 def _set_initial(ex, index: int, refs: dict, values: dict, component: str) -> None:
@@ -371,7 +299,7 @@ def _execute(ex, system, p: Pulse, step: float, duration: float | None, initial:
     refs = {c: {v.name.decode(): (v.reference, v.type) for v in ex.slave_variables(i)} for c, i in ids.items()}
     for comp, given in initial.items():
         _set_initial(ex, ids[comp], refs[comp], given, comp)
-    _, _, ports = _roles(system)
+    _, _, ports = roles(system)
     ports.update(system.reported)
     occ_values = {**system.parameters.get(occ, {}), **initial.get(occ, {})}
     manip = CosimManipulator.create_override()

@@ -132,6 +132,16 @@ def test_bad_ssp_files_are_refused_clearly(fmu_dir, tmp_path):
                         if name == SSD_NAME else data)
     with pytest.raises(CosimError, match="0 LumbarSpine components"):
         cosim_ssp(no_occupant)
+    # FMI 3.0 FMUs in an SSP: libcosim cannot run them, and says so before it tries
+    fmi3 = tmp_path / "fmi3.ssp"
+    with zipfile.ZipFile(ssp_of(fmu_dir, "rigid")) as z, zipfile.ZipFile(fmi3, "w") as out:
+        for name in z.namelist():
+            if name == "resources/LumbarSpine.fmu":
+                out.write(fmu_dir / "LumbarSpine_fmi3.fmu", name)
+            else:
+                out.writestr(name, z.read(name))
+    with pytest.raises(CosimError, match=r"libcosim runs FMI 1.0 and 2.0 FMUs; the system holds occupant"):
+        cosim_ssp(fmi3)
     # a binding of a name the FMU does not have is refused, not dropped
     typo = _edit(ssp_of(fmu_dir, "rigid"), tmp_path / "typo.ssp",
                  lambda name, data: parameter_set("occupant", {"subjekt": 3}) if name == "resources/occupant.ssv"
