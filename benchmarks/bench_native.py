@@ -16,6 +16,7 @@ fmpy >= 25x; libcosim >= 3x.
 """
 from __future__ import annotations
 
+import math
 import os
 import statistics
 import subprocess
@@ -76,12 +77,12 @@ def main() -> None:
     init3 = [f"instantiate a {u3.guid} {u3.resources_uri} 0", "setup 0", "enter", "exit"]
     for h in (1e-3, 1e-4):
         n = int(round(0.3 / h))
-        per = {}
-        for version, hst, unz, start in (("2.0", host, u, init), ("3.0", host3, u3, init3)):
-            runs = [run_host(hst, unz.library("linux64"), start + [f"bench {unz.vr['seat.az']} {h!r} {n}"], tmp)
-                    for _ in range(5)]
-            per[version] = min(float(r.calls("bench")[0][0]) for r in runs)
-        print(f"C host, full model, 300 ms at {h * 1e3:g} ms (best of 5): FMI 2.0 {per['2.0'] * 1e6:.2f} us per "
+        per = {"2.0": math.inf, "3.0": math.inf}
+        for _ in range(7):  # the two versions interleaved, so that both see the same machine
+            for version, hst, unz, start in (("2.0", host, u, init), ("3.0", host3, u3, init3)):
+                r = run_host(hst, unz.library("linux64"), start + [f"bench {unz.vr['seat.az']} {h!r} {n}"], tmp)
+                per[version] = min(per[version], float(r.calls("bench")[0][0]))
+        print(f"C host, full model, 300 ms at {h * 1e3:g} ms (best of 7): FMI 2.0 {per['2.0'] * 1e6:.2f} us per "
               f"doStep, {h / per['2.0']:.0f}x real time (target >= 50x); FMI 3.0 twin {per['3.0'] * 1e6:.2f} us, "
               f"{h / per['3.0']:.0f}x (FMI 3.0 / 2.0 time {per['3.0'] / per['2.0']:.2f})")
     # the FMI layer's own cost: the same steps through fmi2SetReal + fmi2DoStep and straight into the
