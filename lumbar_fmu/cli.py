@@ -86,7 +86,10 @@ def cmd_build(a: argparse.Namespace) -> int:
                                     _floats(seat_params(a), "--seat-param"), progress=_progress(a))]
     else:
         paths = build_all(a.out, progress=_progress(a), backend=a.backend)
-    return _emit(a, {"fmus": [str(p) for p in paths]}, lambda: "\n".join(f"wrote {p}" for p in paths))
+    from .analysis import report
+
+    j = {"fmus": [str(p) for p in paths], "files": [{"path": str(p), "what": report.built(p)} for p in paths]}
+    return _emit(a, j, lambda: report.build(j))
 
 
 def cmd_run(a: argparse.Namespace) -> int:

@@ -2,6 +2,8 @@
 result; the CLI only dispatches). Every function takes the result's JSON form."""
 from __future__ import annotations
 
+from pathlib import Path
+
 from ..parameters import constants as C
 
 
@@ -66,6 +68,26 @@ def run(j: dict, plot: str | None = None) -> str:
                                                               for g, v in j["muscles"].items()))
     extra += seat_line(j) + [f"warning: {w}" for w in j["warnings"]] + ([f"plot: {plot}"] if plot else [])
     return head + "\n" + loads(j["peak"], j["risk"]["T12L1"], j["subject"], extra)
+
+
+def built(path: "str | Path") -> str:
+    """What a file ``lumbar-fmu build`` wrote is, by its name."""
+    name = Path(path).name
+    if name.endswith("_fmi3.fmu"):
+        return "FMI 3.0 co-simulation FMU"
+    if name.endswith(".ssp"):
+        return "SSP 1.0 system package"
+    if name == "OspSystemStructure.xml":
+        return "OSP system structure"
+    if name.startswith("LumbarSpine") and name != "LumbarSpine.fmu":
+        return "FMI 2.0 co-simulation FMU, seat and occupant nested"
+    return "FMI 2.0 co-simulation FMU"
+
+
+def build(j: dict) -> str:
+    """``lumbar-fmu build``."""
+    width = max((len(f["path"]) for f in j["files"]), default=0)
+    return "\n".join(f"wrote {f['path']:<{width}}  {f['what']}" for f in j["files"])
 
 
 def cosim(j: dict) -> str:
