@@ -166,10 +166,11 @@ def cmd_cosim(a: argparse.Namespace) -> int:
     elif a.seat_fmu:
         r = co.cosim_seat_fmu(a.seat_fmu, a.pulse, a.subject or "M50", a.activation or "relaxed", mapping=a.map,
                               step=a.step or co.COSIM_STEP, duration=a.duration, fmu_dir=a.fmu_dir,
-                              seat_params=params)
+                              seat_params=params, progress=_progress(a))
     else:
         r = co.cosim(a.pulse, a.seat or "stroking", a.subject or "M50", a.activation or "relaxed",
-                     step=a.step or co.COSIM_STEP, duration=a.duration, fmu_dir=a.fmu_dir, seat_params=params)
+                     step=a.step or co.COSIM_STEP, duration=a.duration, fmu_dir=a.fmu_dir, seat_params=params,
+                     progress=_progress(a))
     j = r.to_json()
     if a.plot:
         j["plot"] = str(r.plot(a.plot))

@@ -62,6 +62,7 @@ def prepare_native(jobs: list[tuple[str, str]]) -> None:
     _module().prepare_native(jobs)
 
 
-def build_seat(kind: str, out_dir: "str | Path" = ".", backend: str = "native", fmi_version: str = "2.0") -> Path:
+def build_seat(kind: str, out_dir: "str | Path" = ".", backend: str = "native", fmi_version: str = "2.0",
+               progress: Callable | None = None) -> Path:
     """Write the seat FMU of ``kind`` (FMI 3.0: its ``_fmi3`` twin) into ``out_dir``."""
-    return _module().build_seat(kind, out_dir, backend, None, fmi_version)
+    return _module().build_seat(kind, out_dir, backend, progress, fmi_version)

@@ -107,16 +107,20 @@ class CosimResult:
         return plot_cosim(self, path)
 
 
-def _fmu_dir(fmu_dir: "str | Path | None") -> Path:
+def _fmu_dir(fmu_dir: "str | Path | None", kind: str | None = None, progress=None) -> Path:
+    """``fmu_dir``, checked; or a temporary folder with what the run needs built into it
+    (LumbarSpine.fmu and the seat FMU of ``kind``; ``progress(message)`` is told of each step)."""
     if fmu_dir is not None:
         d = Path(fmu_dir)
         if not (d / "LumbarSpine.fmu").is_file():
             raise CosimError(f"{d} holds no LumbarSpine.fmu: run `lumbar-fmu build --out {d}` first")
         return d
-    from .build import build_all
+    from .build import build_lumbar_spine, build_seat
 
     d = Path(tempfile.mkdtemp(prefix="lumbar_fmu_cosim_"))
-    build_all(d)
+    build_lumbar_spine(d, progress=progress)
+    if kind is not None:
+        build_seat(kind, d, progress=progress)
     return d
 
 
@@ -169,7 +173,7 @@ def cosim(pulse: "str | Pulse" = "faa-25.562-b1", seat: str = "stroking", subjec
           activation: str = DEFAULT_ACTIVATION, *, step: float = COSIM_STEP,
           duration: float | None = None, fmu_dir: "str | Path | None" = None,
           seat_params: dict | None = None, extrapolate: bool = True,
-          check_step: bool = True) -> CosimResult:
+          check_step: bool = True, progress=None) -> CosimResult:
     """Run the seat FMU of ``seat`` and LumbarSpine.fmu in libcosim with ``pulse`` on the floor.
 
     ``fmu_dir``: a folder written by ``lumbar-fmu build`` (default: build into a temporary one).
@@ -177,7 +181,8 @@ def cosim(pulse: "str | Pulse" = "faa-25.562-b1", seat: str = "stroking", subjec
     ``extrapolate``: the seat FMU's ``extrapolate_occupant_force`` (ramp the occupant force over
     each step at the rate of its last two values, against the lag of explicit coupling). A step
     beyond the seat's measured limit of stability and accuracy (``structure.MAX_COSIM_STEP``) is
-    refused unless ``check_step`` is off."""
+    refused unless ``check_step`` is off. ``progress(message)`` hears of the FMUs' build when
+    there is no ``fmu_dir``."""
     require("libcosimpy", "cosim")
     from libcosimpy.CosimExecution import CosimExecution
 
@@ -187,7 +192,7 @@ def cosim(pulse: "str | Pulse" = "faa-25.562-b1", seat: str = "stroking", subjec
     if check_step:
         _check_seat_step(kind, step)
     p = parse_pulse(pulse)
-    system = seat_occupant(kind, _fmu_dir(fmu_dir), step, parameters=params)
+    system = seat_occupant(kind, _fmu_dir(fmu_dir, kind, progress), step, parameters=params)
     for path in system.components.values():
         if not Path(path).is_file():
             raise CosimError(f"{path} is missing: run `lumbar-fmu build --out {Path(path).parent}`")
@@ -346,19 +351,15 @@ def _execute(ex, system, p: Pulse, step: float, duration: float | None, initial:
                        seat_fmu=Path(system.components[seat]).name, ssp=ssp)
 
 
-def _occupant_fmu(fmu_dir: "str | Path | None") -> Path:
+def _occupant_fmu(fmu_dir: "str | Path | None", progress=None) -> Path:
     """LumbarSpine.fmu (FMI 2.0) in ``fmu_dir``, or built into a temporary folder."""
-    if fmu_dir is not None:
-        return _fmu_dir(fmu_dir) / "LumbarSpine.fmu"
-    from .build import build_lumbar_spine
-
-    return build_lumbar_spine(Path(tempfile.mkdtemp(prefix="lumbar_fmu_cosim_")))
+    return _fmu_dir(fmu_dir, None, progress) / "LumbarSpine.fmu"
 
 
 def seat_fmu_ssp(seat_fmu: "str | Path", out: "str | Path", subject: "str | int" = "M50",
                  activation: str = DEFAULT_ACTIVATION, *, mapping: "str | dict | None" = None,
                  step: float = COSIM_STEP, fmu_dir: "str | Path | None" = None,
-                 seat_params: dict | None = None) -> tuple[Path, list[str]]:
+                 seat_params: dict | None = None, progress=None) -> tuple[Path, list[str]]:
     """Write the SSP package ``out`` that couples the user's ``seat_fmu`` (its ports mapped by
     ``mapping``, checked by ``byo_seat.check_seat_fmu``) to LumbarSpine.fmu, with the occupant's
     subject and activation and the seat's ``seat_params`` (its own parameter names) bound as
@@ -367,7 +368,7 @@ def seat_fmu_ssp(seat_fmu: "str | Path", out: "str | Path", subject: "str | int"
     from .ssp import write_ssp
 
     _check_step(step)
-    system, notes = seat_fmu_system(seat_fmu, _occupant_fmu(fmu_dir), mapping, step,
+    system, notes = seat_fmu_system(seat_fmu, _occupant_fmu(fmu_dir, progress), mapping, step,
                                     occupant_parameters(subject, activation), seat_params)
     return write_ssp(system, out), notes
 
@@ -375,14 +376,15 @@ def seat_fmu_ssp(seat_fmu: "str | Path", out: "str | Path", subject: "str | int"
 def cosim_seat_fmu(seat_fmu: "str | Path", pulse: "str | Pulse" = "faa-25.562-b1", subject: "str | int" = "M50",
                    activation: str = DEFAULT_ACTIVATION, *, mapping: "str | dict | None" = None,
                    step: float = COSIM_STEP, duration: float | None = None, fmu_dir: "str | Path | None" = None,
-                   seat_params: dict | None = None) -> CosimResult:
+                   seat_params: dict | None = None, progress=None) -> CosimResult:
     """Couple the user's ``seat_fmu`` to LumbarSpine.fmu and run the pair in libcosim with
     ``pulse`` on the seat's floor input (written as an SSP by ``seat_fmu_ssp``, run by
     ``cosim_ssp``). The seat should start at rest under the occupant's static force, which the
     JSON gives (``occupant_static_load_N``)."""
     with tempfile.TemporaryDirectory(prefix="lumbar_fmu_byo_") as tmp:
         ssp, notes = seat_fmu_ssp(seat_fmu, Path(tmp) / "SeatFmuLumbarSpine.ssp", subject, activation,
-                                  mapping=mapping, step=step, fmu_dir=fmu_dir, seat_params=seat_params)
+                                  mapping=mapping, step=step, fmu_dir=fmu_dir, seat_params=seat_params,
+                                  progress=progress)
         r = cosim_ssp(ssp, pulse, step=step, duration=duration)
     r.ssp = None
     r.extra.update({"notes": notes, "occupant_static_load_N": static_seat_force(subject, activation)})
