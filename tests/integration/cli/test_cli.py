@@ -197,14 +197,17 @@ def test_interrupt_exits_130_and_keeps_the_parts(cli_env, tmp_path):
     import time
 
     spec = tmp_path / "s.toml"
-    spec.write_text('pulse = "halfsine:{g}g:80ms"\ng = [2, 4, 6, 8, 10, 12, 14, 16, 18, 20]\n'
-                    'subjects = ["M50", "F50", "F85"]\nduration = 0.2\n')
+    # enough cases (120 of 0.4 s) that the sweep cannot finish before the interrupt lands
+    spec.write_text('pulse = "halfsine:{g}g:80ms"\ng = [' + ", ".join(str(0.5 * k) for k in range(1, 41)) + ']\n'
+                    'subjects = ["M50", "F50", "F85"]\nduration = 0.4\n')
     out = tmp_path / "out"
     proc = subprocess.Popen([sys.executable, "-m", "lumbar_fmu.cli", "sweep", str(spec), "--out", str(out),
                              "--serial", "--chunk", "1", "--no-plots"], env=cli_env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 120
-    while time.time() < deadline and not list((out / "parts").glob("part-*.parquet")):
+    # interrupt once five parts are written: past the first cases, which compile (with a cold Numba
+    # cache a SIGINT that lands inside LLVM's compilation was once lost in CI, the sweep running on)
+    deadline = time.time() + 300
+    while time.time() < deadline and len(list((out / "parts").glob("part-*.parquet"))) < 5:
         time.sleep(0.02)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
