@@ -115,10 +115,6 @@ def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None =
     ``out_dir/results.parquet``). Returns ``(df, info)``; ``info`` has the wall time, the cases
     run now and the cases found finished from an earlier run."""
     pd = require("pandas", "studies")
-    # pyarrow sets a SIGINT handler of its own around long operations ("may interfere with other
-    # frameworks", its documentation says), and a Ctrl-C landing there was seen lost, the study
-    # running on; without it Python raises KeyboardInterrupt once the write returns
-    require("pyarrow", "studies").enable_signal_handlers(False)
     tqdm = require("tqdm", "studies").tqdm
 
     if not (isinstance(chunk, int) and chunk >= 1):

@@ -201,16 +201,19 @@ def test_interrupt_exits_130_and_keeps_the_parts(cli_env, tmp_path):
     spec.write_text('pulse = "halfsine:{g}g:80ms"\ng = [' + ", ".join(str(0.5 * k) for k in range(1, 41)) + ']\n'
                     'subjects = ["M50", "F50", "F85"]\nduration = 0.4\n')
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "lumbar_fmu.cli", "sweep", str(spec), "--out", str(out),
-                             "--serial", "--chunk", "1", "--no-plots"], env=cli_env, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
-    # interrupt once five parts are written: past the first cases, which compile (with a cold Numba
-    # cache a SIGINT that lands inside LLVM's compilation was once lost in CI, the sweep running on)
+    # the child gets SIGINT's default disposition, as a command started from a terminal has: one
+    # inherited as ignored (a library loaded into this test process by an earlier test may set it)
+    # leaves Python's KeyboardInterrupt uninstalled, and the interrupt has nothing to land on
+    start = ("import runpy, signal, sys; signal.signal(signal.SIGINT, signal.default_int_handler); "
+             "sys.argv = ['lumbar-fmu'] + sys.argv[1:]; runpy.run_module('lumbar_fmu.cli', run_name='__main__')")
+    proc = subprocess.Popen([sys.executable, "-c", start, "sweep", str(spec), "--out", str(out), "--serial", "--chunk",
+                             "1", "--no-plots"], env=cli_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # interrupt once five parts are written: past the first cases, which compile
     deadline = time.time() + 300
     while time.time() < deadline and len(list((out / "parts").glob("part-*.parquet"))) < 5:
         time.sleep(0.02)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
-    assert proc.returncode == 130, err
+    assert proc.returncode == 130, (err, "SIGINT in the test process:", signal.getsignal(signal.SIGINT))
     assert "interrupted; finished parts are kept" in err and "Traceback" not in err
     assert list((out / "parts").glob("part-*.parquet"))
