@@ -192,8 +192,6 @@ def build_fmu(model: str, description: str, core: tuple[str, str, str], out_dir:
 #: the FMU backends: native (the default: C FMI layer and the kernels compiled ahead of time, no
 #: Python at run time) and pythonfmu (the FMU embeds the host's Python and steps the Python code)
 BACKENDS = ("native", "pythonfmu")
-#: the FMI versions the native backend writes (each FMU as a twin: ``X.fmu`` FMI 2.0, ``X_fmi3.fmu`` FMI 3.0)
-FMI_VERSIONS = ("2.0", "3.0")
 LUMBAR_SPINE_DESCRIPTION = ("Planar lumbar spine occupant model for vertical impact (T11-sacrum, seven "
                             "viscoelastic joints): seat-pan acceleration in, joint loads and injury risk out")
 LUMBAR_SPINE_EXPERIMENT = {"startTime": 0.0, "stopTime": 0.3, "stepSize": 0.001}
@@ -241,9 +239,15 @@ def native_spec(name: str):
     return nb.seat(name, *_seat_description(name))
 
 
+def fmi_versions() -> tuple[str, ...]:
+    """The FMI versions the native backend writes (each FMU as a twin: ``X.fmu`` FMI 2.0,
+    ``X_fmi3.fmu`` FMI 3.0): one per C layer of ``native_build``."""
+    return _native().FMI_VERSIONS
+
+
 def check_fmi_version(backend: str, fmi_version: str) -> str:
-    if fmi_version not in FMI_VERSIONS:
-        raise BuildError(f"FMI version {fmi_version!r}: accepted {', '.join(FMI_VERSIONS)}")
+    if fmi_version not in fmi_versions():
+        raise BuildError(f"FMI version {fmi_version!r}: accepted {', '.join(fmi_versions())}")
     if fmi_version != "2.0" and backend != "native":
         raise BuildError(f"the {backend} backend writes FMI 2.0 only; FMI {fmi_version} FMUs come from the "
                          "native backend")
@@ -338,7 +342,7 @@ def build_all(out_dir, progress=None, backend: str = "native") -> list[Path]:
     out_dir = Path(out_dir)
     if check_backend(backend) == "native":
         _prepare_native_in_parallel(say, KINDS)
-    versions = FMI_VERSIONS if backend == "native" else ("2.0",)
+    versions = fmi_versions() if backend == "native" else ("2.0",)
     paths = []
     for version in versions:
         say(f"LumbarSpine FMU, FMI {version} ({backend})")

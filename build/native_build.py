@@ -33,7 +33,6 @@ NATIVE = HERE / "native"
 #: the FMI layer of each FMI version, over the one core they share (native/native_core.h)
 C_LAYERS = {"2.0": NATIVE / "fmi2_native.c", "3.0": NATIVE / "fmi3_native.c"}
 C_CORE = NATIVE / "native_core.h"
-C_LAYER = C_LAYERS["2.0"]
 FMI_VERSIONS = tuple(C_LAYERS)
 #: platform (the engine objects') -> (zig target, library suffix)
 PLATFORMS = {"linux64": ("x86_64-linux-gnu.2.17", ".so"), "win64": ("x86_64-windows-gnu", ".dll")}

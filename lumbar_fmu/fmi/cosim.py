@@ -227,7 +227,7 @@ def cosim_ssp(ssp: "str | Path", pulse: "str | Pulse" = "faa-25.562-b1", *, step
 
     with tempfile.TemporaryDirectory(prefix="lumbar_fmu_ssp_") as tmp:
         system = read_ssp(ssp, tmp)
-        occ, seat, _ = roles(system)
+        occ, seat, seat_ports = roles(system)
         kind = seat_kind(system, seat)
         step = system.step if step is None else float(step)
         _check_step(step)
@@ -254,7 +254,8 @@ def cosim_ssp(ssp: "str | Path", pulse: "str | Pulse" = "faa-25.562-b1", *, step
             pass
         if ex is None:
             raise CosimError(f"libcosim could not load {ssp} (run it with the libcosim log on to see why)")
-        return _execute(ex, system, p, step, duration, initial, kind, "ssp", occ, seat, ssp=str(ssp))
+        return _execute(ex, system, p, step, duration, initial, kind, "ssp", occ, seat, ssp=str(ssp),
+                        ports=seat_ports)
 
 
 def _subject_name(code: int) -> str:
@@ -287,10 +288,12 @@ def _set_initial(ex, index: int, refs: dict, values: dict, component: str) -> No
 
 
 def _execute(ex, system, p: Pulse, step: float, duration: float | None, initial: dict, kind: str,
-             loaded: str, occ: str = "occupant", seat: str = "seat", ssp: str | None = None) -> CosimResult:
+             loaded: str, occ: str = "occupant", seat: str = "seat", ssp: str | None = None,
+             ports: dict[str, tuple[str, float, float]] | None = None) -> CosimResult:
     """Run a loaded libcosim execution of ``system``: the initial values ``initial`` (component ->
     name -> value), the pulse on the system's floor input, every LumbarSpine output and the seat's
-    (by our names, in SI) recorded at each communication point."""
+    (by our names, in SI: ``ports``, from ``roles`` when not given) recorded at each communication
+    point."""
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimManipulator import CosimManipulator
     from libcosimpy.CosimObserver import CosimObserver
@@ -304,8 +307,7 @@ def _execute(ex, system, p: Pulse, step: float, duration: float | None, initial:
     refs = {c: {v.name.decode(): (v.reference, v.type) for v in ex.slave_variables(i)} for c, i in ids.items()}
     for comp, given in initial.items():
         _set_initial(ex, ids[comp], refs[comp], given, comp)
-    _, _, ports = roles(system)
-    ports.update(system.reported)
+    ports = {**(roles(system)[2] if ports is None else ports), **system.reported}
     occ_values = {**system.parameters.get(occ, {}), **initial.get(occ, {})}
     manip = CosimManipulator.create_override()
     ex.add_manipulator(manip)
