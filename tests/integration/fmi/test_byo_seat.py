@@ -1,6 +1,6 @@
-"""Bring your own seat: a seat FMU that is not one of ours (``foreign/pan_seat_slave.py``, a
-single-DOF sprung pan written from scratch as a pythonfmu slave, its ports named and in units of
-its own: g, kN, mm) coupled to LumbarSpine.fmu by ``cosim --seat-fmu``, against the monolithic
+"""Bring your own seat: a seat FMU that is not one of ours (``foreign/pan_seat.c``, a
+single-DOF sprung pan written from scratch in plain C, its ports named and in units of its own:
+g, kN, mm) coupled to LumbarSpine.fmu by ``cosim --seat-fmu``, against the monolithic
 solve of the same single-DOF seat (our suspension seat with the same mass, stiffness and damping,
 inside its travel), and the clear errors of a seat FMU that cannot be coupled."""
 from __future__ import annotations
