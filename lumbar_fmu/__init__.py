@@ -8,11 +8,13 @@ Python API::
     r = run("faa-25.562-b1", subject="M50")
     r.peak["T12L1"]["Fz"], r.risk_t12l1, r.driz
     sacral_displacement("failure").energy_at_peak
+    r.to_json()["load_paths"]["T12L1"]["at_peak"]         # where the load went (N, shares)
     compare_seats("faa-27.562-b1").to_json()
     build_all("fmus")                                  # LumbarSpine.fmu, the seat FMUs, ...
 
 With the ``cosim`` extra: ``cosim``, ``cosim_ssp``, ``cosim_seat_fmu`` (libcosim); with the
-``studies`` extra: ``run_cases``, ``execute``, ``sensitivity``, ``sweep`` (Dask). Every error
+``studies`` extra: ``run_cases``, ``execute``, ``sensitivity``, ``sweep`` (Dask), ``run_validation``
+(the model against the study; its ``quick`` set needs no extra). Every error
 derives from ``LumbarFmuError``.
 """
 from .errors import (
@@ -33,7 +35,8 @@ _LAZY = {"cosim": ("lumbar_fmu.fmi.cosim", "cosim"), "CosimResult": ("lumbar_fmu
          "run_cases": ("lumbar_fmu.studies.batch", "studies"),
          "execute": ("lumbar_fmu.studies.execution", "studies"),
          "sensitivity": ("lumbar_fmu.studies.sensitivity", "studies"),
-         "sweep": ("lumbar_fmu.studies.sweep", "studies")}
+         "sweep": ("lumbar_fmu.studies.sweep", "studies"),
+         "run_validation": ("lumbar_fmu.studies.validation", "studies")}
 
 __all__ = [
     "ActivationError",
@@ -68,6 +71,7 @@ __all__ = [
     "parse_pulse",
     "run",
     "run_cases",
+    "run_validation",
     "sacral_displacement",
     "sensitivity",
     "sweep",

@@ -405,7 +405,21 @@ def parser() -> argparse.ArgumentParser:
     wb = sub.add_parser("weibayes", help="the full-activation Weibayes risk curves (brief section 11)")
     wb.add_argument("--json", action="store_true", help="print one JSON object")
     wb.set_defaults(func=cmd_weibayes)
+
+    va = sub.add_parser("validate", help="the model against the study: every experiment, pass or fail")
+    va.add_argument("--out", metavar="DIR", help="write the Markdown report, its figures and JSON here")
+    va.add_argument("--quick", action="store_true", help="skip the 44-case sensitivity study")
+    va.add_argument("--json", action="store_true", help='print {"cases": [...]} (exit 0 whether or not all pass)')
+    va.set_defaults(func=cmd_validate)
     return p
+
+
+def cmd_validate(a: argparse.Namespace) -> int:
+    from .analysis import report
+    from .studies.validation import run_validation
+
+    j = run_validation(a.out, a.quick, progress=not a.json)
+    return _emit(a, {"cases": j["cases"]} if a.json else j, lambda: report.validation(j))
 
 
 def main(argv: list[str] | None = None) -> int:

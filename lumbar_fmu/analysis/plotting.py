@@ -9,6 +9,7 @@ import numpy as np
 from ..kernels.layout import OUT_FZ, OUT_PAN_AZ
 from ..parameters import constants as C
 from ..parameters.anatomy import CONTRACT_JOINTS, JOINT_NAMES
+from .load_paths import PATHS, load_path_plot_file, path_histories, total_history
 from .risk import t12l1_risk
 
 
@@ -101,11 +102,45 @@ def plot_cosim(result: object, path: "str | Path") -> Path:
                                input_labels=("floor acceleration", "seat-pan acceleration"))
 
 
-def plot_experiment(result: object, path: "str | Path") -> Path:
-    """Plot a potted-spine ``ExperimentResult``."""
-    title = (f"potted spine, D = {result.peak_displacement * 1e3:.2f} mm: T12/L1 peak "
-             f"{result.t12l1_peak:.0f} N, E = {result.energy_at_peak:.1f} J")
-    return plot_loads_and_risk(result.time, result.fz, result.subject, result.t12l1_peak, title, path)
+#: plot colours of the load paths
+_PATH_COLOURS = {"joint": "#3b528b", "muscles": "#c0392b", "tissue": "#e6a23c", "iap": "#21918c",
+                 "abdomen": "#8e7cc3"}
+
+
+def plot_load_paths(time: np.ndarray, rec: np.ndarray, path: "str | Path", levels: tuple[str, ...] = ("T12L1", "L5S1"),
+                    title: str = "") -> Path:
+    """Stacked histories of the paths at ``levels`` (one panel each): carrying paths stacked above
+    zero, pulling paths below, and the total as a line."""
+    plt = _figure()
+    fig, axes = plt.subplots(1, len(levels), figsize=(6.2 * len(levels), 4.6), squeeze=False)
+    t = np.asarray(time) * 1e3
+    hist = path_histories(rec)
+    for ax, name in zip(axes[0], levels):
+        j = JOINT_NAMES.index(name)
+        pos = [np.clip(hist[p][:, j], 0.0, None) for p in PATHS]
+        neg = [np.clip(hist[p][:, j], None, 0.0) for p in PATHS]
+        colours = [_PATH_COLOURS[p] for p in PATHS]
+        ax.stackplot(t, pos, colors=colours, labels=PATHS, alpha=0.85)
+        ax.stackplot(t, neg, colors=colours, alpha=0.45)
+        ax.plot(t, total_history(rec)[:, j], color="k", lw=1.4, label="total across the cut")
+        ax.axhline(0.0, color="0.3", lw=0.6)
+        ax.set_title(f"{name}: axial load by path (pulling paths below 0)", fontsize=10)
+        ax.set_xlabel("time (ms)")
+        ax.set_ylabel("axial force across the cut, compression positive (N)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="upper right")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    return _save(fig, path, 120)
+
+
+def plot_experiment(result: object, path: "str | Path") -> list[Path]:
+    """Plot a potted-spine ``ExperimentResult`` to ``path``, and its load paths at T12/L1 and
+    L5/S1 beside it (``<stem>_load_paths.png``); returns both files."""
+    title = (f"potted spine, {result.subject} {result.activation}, D = {result.peak_displacement * 1e3:.2f} mm: "
+             f"T12/L1 peak {result.t12l1_peak:.0f} N, E = {result.energy_at_peak:.1f} J")
+    return [plot_loads_and_risk(result.time, result.fz, result.subject, result.t12l1_peak, title, path),
+            plot_load_paths(result.time, result.rec, load_path_plot_file(path), title=title)]
 
 
 def plot_seat_comparison(comp: object, path: "str | Path") -> Path:

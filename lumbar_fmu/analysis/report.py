@@ -51,6 +51,25 @@ def _injury_lines(j: dict) -> list[str]:
             f"{C.FAA_LUMBAR_LIMIT:.0f} N: {'pass' if faa['pass'] else 'FAIL'}"]
 
 
+def load_paths(block: dict) -> str:
+    """The load-path table: per level, the axial load across the cut at that level's peak by path
+    (N), and the joint's share of it."""
+    paths = ("joint", "muscles", "tissue", "iap", "abdomen")
+    rows = [[name, f"{v['at_peak']['t_ms']:.1f}", f"{v['at_peak']['total_N']:.0f}"]
+            + [f"{v['at_peak'][f'{p}_N']:.0f}" for p in paths] + [f"{v['at_peak']['share']['joint']:.0%}"]
+            for name, v in block.items()]
+    return ("load paths at each level's peak (axial force across the cut, compression positive; N):\n"
+            + table(rows, ["joint", "t (ms)", "total"] + list(paths) + ["joint share"]))
+
+
+def _plot_lines(plot: "str | Path | None") -> list[str]:
+    if not plot:
+        return []
+    from .load_paths import load_path_plot_file
+
+    return [f"plot: {plot} (load paths: {load_path_plot_file(plot)})"]
+
+
 def run(j: dict, plot: str | None = None) -> str:
     """``lumbar-fmu run``."""
     seat = j["seat"]["name"]
@@ -66,8 +85,8 @@ def run(j: dict, plot: str | None = None) -> str:
     if j["switches"]["muscles"]:
         extra.append("muscle tension peaks (N): " + ", ".join(f"{g} {v['peak_N']:.0f}"
                                                               for g, v in j["muscles"].items()))
-    extra += seat_line(j) + [f"warning: {w}" for w in j["warnings"]] + ([f"plot: {plot}"] if plot else [])
-    return head + "\n" + loads(j["peak"], j["risk"]["T12L1"], j["subject"], extra)
+    extra += seat_line(j) + [f"warning: {w}" for w in j["warnings"]] + [load_paths(j["load_paths"])]
+    return head + "\n" + loads(j["peak"], j["risk"]["T12L1"], j["subject"], extra + _plot_lines(plot))
 
 
 def built(path: "str | Path") -> str:
@@ -158,7 +177,32 @@ def weibayes(j: dict) -> str:
         f"{inc['male']['n']}, women {inc['female']['fractured']}/{inc['female']['n']} "
         f"(lumbar fractures {inc['all']['lumbar_fractures']})",
         table(rows, ["curve", "shape", "scale (N)", "95 % CI", "tetanic F (N)", "seed (N)", "difference"]),
-        j["method"]])
+        j["method"]] + _strength_lines(j))
+
+
+def _strength_lines(j: dict) -> list[str]:
+    """The tetanus strength behind the curves: per group, and what the seed's scales imply."""
+    out = []
+    for subject, st in j.get("strength", {}).items():
+        rows = [[g, f"{v['pcsa_cm2_per_side']:.2f}", f"{v['F0_N']:.0f}", f"{v['tetanus_N']:.0f}", v["source"]]
+                for g, v in st["groups"].items()]
+        p = st["T12L1_paths_N"]
+        out += ["", f"tetanus strength, {subject} (supine, all groups fully active): F0 = PCSA x 0.5 MPa, "
+                    f"sum {st['sum_F0_N']:.0f} N",
+                table(rows, ["group", "PCSA (cm2/side)", "F0 (N)", "tetanus (N)", "PCSA source"]),
+                f"T12/L1 at tetanus: joint {p['joint']:.0f} N = strands' pull across it {-p['muscles']:.0f} N "
+                f"- IAP {p['iap']:.0f} N ({st['iap_Pa'] / 1e3:.1f} kPa) - passive tissue {p['tissue']:.0f} N"
+                f" - abdomen {p['abdomen']:.0f} N"]
+    lo, hi = j.get("pcsa_sf_range", (float("nan"),) * 2)
+    gaps = [f"{k}: {c['implied_tetanic_T12L1_N']:.0f} N (x{c['pcsa_factor_needed']:.2f})"
+            for k, c in j["curves"].items() if "implied_tetanic_T12L1_N" in c]
+    if gaps:
+        factors = [c["pcsa_factor_needed"] for c in j["curves"].values() if "pcsa_factor_needed" in c]
+        inside = sum(lo <= f <= hi for f in factors)
+        out += ["", "the seed's scales imply tetanic T12/L1 forces of " + ", ".join(gaps)
+                + f" (the factor on this model's force); {len(factors) - inside} of {len(factors)} lie outside "
+                f"the study's PCSASF range [{lo:g}, {hi:g}]: no PCSA is scaled to close the gap (README, Validation)"]
+    return out
 
 
 def seats(items: dict) -> str:
@@ -175,10 +219,13 @@ def seats(items: dict) -> str:
 
 def experiment(j: dict, plot: str | None = None) -> str:
     """``lumbar-fmu experiment sacral-displacement``."""
-    head = (f"potted spine, {j['subject']}, case {j['case']}: sacral displacement D = "
-            f"{j['peak_displacement_mm']:.3f} mm (sin^2 pulse, 24 ms)")
+    preload = (f"; the full model from its gravity preload (T12/L1 {j['preload']['T12L1_Fz_N']:.0f} N at rest)"
+               if j["preload"]["gravity"] else "")
+    head = (f"potted spine, {j['subject']}, activation {j['activation']}, case {j['case']}: sacral displacement "
+            f"D = {j['peak_displacement_mm']:.3f} mm (sin^2 pulse, 24 ms){preload}")
     extra = ([f"strain energy at the T12/L1 peak: {j['energy_at_peak_J']:.2f} J"]
-             + ([f"seed targets: {j['targets']}"] if j["targets"] else []) + ([f"plot: {plot}"] if plot else []))
+             + ([f"seed targets: {j['targets']}"] if j["targets"] else []) + [load_paths(j["load_paths"])]
+             + _plot_lines(plot))
     return head + "\n" + loads(j["peak"], j["risk"]["T12L1"], j["subject"], extra)
 
 
@@ -211,3 +258,14 @@ def demo(j: dict) -> str:
             f"{p['source']}) in {j['fmpy_wall_s']:.2f} s")
     return head + "\n" + loads(j["peak"], j["risk"]["T12L1"], j["subject"],
                                _injury_lines(j) + [f"plot: {j['plot']}", f"summary: {j['json']}"])
+
+
+def validation(j: dict) -> str:
+    """``lumbar-fmu validate``."""
+    rows = [[r["name"], f"{r['model']:.4g}", f"{r['reference']:.4g}", r["unit"],
+             f"{r['tolerance']:.1%}" if r["relative"] else f"+/-{r['tolerance']:g}", "pass" if r["pass"] else "FAIL"]
+            for r in j["cases"]]
+    n = sum(r["pass"] for r in j["cases"])
+    tail = [f"report: {j['report']}"] if j.get("report") else []
+    return "\n".join([table(rows, ["case", "model", "study", "unit", "tolerance", "result"]),
+                      f"{n} of {len(rows)} cases within tolerance ({j['wall_s']:.0f} s)"] + tail)

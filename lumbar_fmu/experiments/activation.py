@@ -22,7 +22,7 @@ import numpy as np
 from ..errors import ActivationError, EquilibriumError
 from ..kernels.layout import J_T12L1, NG, OUT_FZ, OUT_IAP, OUT_MUSCLE, SACRUM, T11
 from ..model.assembly import build_model
-from ..model.parameter_sets import MuscleParameters
+from ..model.parameter_sets import BodyParameters, JointParameters, MuscleParameters
 from ..parameters import constants as C
 from ..parameters.anatomy import GROUPS
 from ..parameters.subjects import get_subject
@@ -42,10 +42,11 @@ class PostureCheck:
     ok: bool
 
 
-def standing_model(subject: "str | int" = "M50", muscle_params: MuscleParameters = MuscleParameters()) -> tuple:
+def standing_model(subject: "str | int" = "M50", muscle_params: MuscleParameters = MuscleParameters(),
+                   body: BodyParameters = BodyParameters(), joints: JointParameters = JointParameters()) -> tuple:
     """The optimisation model (standing, sacrum fixed), with its IAP baseline equilibrated."""
     m = build_model(subject, "standing", muscles=True, iap=True, activation=np.zeros(NG),
-                    muscle_params=muscle_params)
+                    muscle_params=muscle_params, body=body, joints=joints)
     q, m = static_equilibrium(m)
     return m, q
 
@@ -97,14 +98,16 @@ class OptimisationResult:
 
 
 def optimise(subject: "str | int" = "M50", state: str = "relaxed", muscle_params: MuscleParameters = MuscleParameters(),
-             maxiter: int = 200) -> OptimisationResult:
-    """Optimise the ``relaxed`` or ``tensed`` state of ``subject`` (see the module docstring)."""
+             maxiter: int = 200, body: BodyParameters = BodyParameters(),
+             joints: JointParameters = JointParameters()) -> OptimisationResult:
+    """Optimise the ``relaxed`` or ``tensed`` state of ``subject`` (see the module docstring), for
+    the given muscle, body (geometry and mass distribution) and joint parameters."""
     from scipy.optimize import minimize
 
     if state not in ("relaxed", "tensed"):
         raise ActivationError(f"unknown state {state!r} to optimise: accepted relaxed, tensed")
     subj = get_subject(subject)
-    model, q0 = standing_model(subj, muscle_params)
+    model, q0 = standing_model(subj, muscle_params, body, joints)
     base = posture(model, np.zeros(NG), q0)
     x0, (lower, upper) = ((C.RELAXED_START, C.RELAXED_BOUNDS) if state == "relaxed"
                           else (C.TENSED_START, C.TENSED_BOUNDS))

@@ -1,9 +1,22 @@
-"""The seed study's experiments (brief section 9): the potted osteoligamentous spine.
+"""The seed study's experiments (brief section 9): the potted spine.
 
 T12 fixed in translation and rotation, the sacrum driven axially by d(t) = D sin^2(pi t / T),
-0 <= t <= T = 24 ms, no AP motion or rotation; L1-L5 free in the sagittal plane; no muscles, no
-IAP, no torso mass. Sub-failure: D = 3 mm. Failure: the calibrated D that reaches the seed's
-T12/L1 peak of 4809 N. Strain energy E = integral of F_T12L1 dd over the sacral displacement.
+0 <= t <= T = 24 ms, no AP motion or rotation; L1-L5 free in the sagittal plane. Sub-failure:
+D = 3 mm. Failure: the calibrated D that reaches the seed's T12/L1 peak of 4809 N. Strain energy
+E = integral of F_T12L1 dd over the sacral displacement.
+
+- The osteoligamentous spine (activation ``none``, the calibration): no muscles, no IAP, no torso
+  mass, T12 fixed at the reference posture.
+- The full model (any activation state): the study found its muscle states standing still under
+  gravity and "then applied [them] during dynamic loading conditions" (seed chapter 7). So the
+  run starts from that state: the standing model (sacrum fixed, every other body free, gravity,
+  torso, abdomen, musculature and IAP, brief section 7) is brought to its static equilibrium at
+  the activation (the gravity preload), and only then are T12 and T11 fixed where the preload put
+  them and the sacrum driven from its place (``assembly.sacral_drive``). Every force is unchanged
+  by the switch, so t = 0 is at rest with the joints carrying the gravity preload. Fixing T12 at
+  its reference posture instead, without the torso's weight, left the strands that insert on L1-L5
+  pulling the lumbar column down away from a T12 held in place: the tensed state then put T12/L1
+  in tension (-166 N), which nothing in the study's setup explains.
 """
 from __future__ import annotations
 
@@ -13,16 +26,19 @@ import numpy as np
 
 from .. import checks
 from ..analysis.risk import t12l1_risk
+from ..analysis.load_paths import load_path_block
 from ..analysis.summary import injury_block, joint_block, track_peaks
 from ..errors import InputError
 from ..kernels.layout import (
     J_T12L1, NJ, NOUT, OUT_DRIVER_Z, OUT_ENERGY, OUT_FX, OUT_FZ, OUT_MY, TR_ENERGY_AT_PEAK,
 )
+from ..model.assembly import sacral_drive
 from ..model.occupant import Occupant
-from ..model.parameter_sets import JointParameters
+from ..model.parameter_sets import BodyParameters, JointParameters, MuscleParameters
 from ..parameters import constants as C
 from ..parameters.anatomy import CONTRACT_JOINTS
 from ..parameters.subjects import get_subject
+from ..solve.equilibrium import static_equilibrium
 from ..solve.inputs import input_table
 from ..solve.simulation import Simulation
 
@@ -50,6 +66,19 @@ def sacral_input(peak: float, duration: float, dt: float) -> tuple[np.ndarray, n
     return input_table(lambda t: sacral_acceleration(t, peak, dt=dt), None, duration, dt)
 
 
+def potted_simulation(occ: Occupant, dt: float | None = None, check_dt: bool = True, *,
+                      joints: JointParameters = JointParameters(),
+                      muscle_params: MuscleParameters = MuscleParameters(),
+                      body: BodyParameters = BodyParameters()) -> Simulation:
+    """The potted experiment's simulation of ``occ`` at rest (see the module docstring): the bare
+    spine as calibrated, or the full model from its gravity preload."""
+    if not occ.muscles and not occ.iap:
+        return Simulation(occ.model("potted", joints=joints, body=body), dt, check_dt)
+    standing = occ.model("standing", joints=joints, muscle_params=muscle_params, body=body)
+    q, standing = static_equilibrium(standing)
+    return Simulation(sacral_drive(standing, q), dt, check_dt, start=q)
+
+
 @dataclass
 class ExperimentResult:
     """Histories and peaks of one potted-spine run. Loads in N and N m; time in s."""
@@ -66,6 +95,7 @@ class ExperimentResult:
     energy: np.ndarray  # J
     track: np.ndarray  # running peaks (layout TR_*)
     status: int
+    rec: np.ndarray  # (n, NOUT) every output (layout OUT_*), t = 0 first
 
     @property
     def peaks(self) -> dict[str, np.ndarray]:
@@ -104,7 +134,9 @@ class ExperimentResult:
             "peak": joint_block(self.peaks, POTTED_JOINTS),
             **injury_block(self.subject, self.t12l1_peak),
             "energy_at_peak_J": float(self.energy_at_peak),
-            "targets": _targets(self.case, self.peak_displacement),
+            "preload": {"T12L1_Fz_N": float(self.fz[0, J_T12L1]), "gravity": self.activation != "none"},
+            "load_paths": load_path_block(self.rec, self.time, POTTED_JOINTS),
+            "targets": _targets(self.case, self.peak_displacement) if self.activation == "none" else {},
         }
 
 
@@ -141,7 +173,7 @@ def sacral_displacement(case: str = "subfailure", peak_mm: float | None = None, 
     duration = checks.in_range("duration", duration, *DURATION_RANGE, "s")
     subj = get_subject(subject)
     occ = Occupant(subj.name, "none" if bare else activation, muscles=not bare, iap=not bare)
-    sim = Simulation(occ.model("potted", joints=joints), dt)
+    sim = potted_simulation(occ, dt, joints=joints)
     t, ain = sacral_input(d, duration, sim.dt)
     rec = np.zeros((t.size - 1, NOUT))
     status = sim.advance(ain, rec=rec)
@@ -152,4 +184,4 @@ def sacral_displacement(case: str = "subfailure", peak_mm: float | None = None, 
         case=case, subject=subj.name, activation=occ.label, peak_displacement=d, time=t,
         displacement=rec[:, OUT_DRIVER_Z], fz=rec[:, OUT_FZ:OUT_FZ + NJ], fx=rec[:, OUT_FX:OUT_FX + NJ],
         my=rec[:, OUT_MY:OUT_MY + NJ], energy=rec[:, OUT_ENERGY], track=sim.track.copy(),
-        status=status)
+        status=status, rec=rec)

@@ -16,6 +16,7 @@ import numpy as np
 
 from .. import checks
 from ..analysis.risk import driz_from_peak, t12l1_risk
+from ..analysis.load_paths import load_path_block
 from ..analysis.summary import header_block, injury_block, joint_block, loads_block, seat_block, track_peaks
 from ..kernels.layout import (
     J_L5S1, J_T12L1, NJ, NOUT, OUT_EABS, OUT_FX, OUT_FZ, OUT_IAP, OUT_MUSCLE, OUT_MY, OUT_PAN_AZ,
@@ -117,6 +118,7 @@ class RunResult:
                             "activation": float(self.targets[i])} for i, g in enumerate(GROUPS)},
             "iap": {"static_Pa": float(self.static[OUT_IAP]), "peak_Pa": float(np.max(self.iap)),
                     "min_Pa": float(np.min(self.iap))},
+            "load_paths": load_path_block(self.rec, self.time, CONTRACT_JOINTS),
             "switches": {"muscles": self.switches[0], "iap": self.switches[1]},
             "seat": self.seat_summary(),
             "warnings": self.warnings(),
@@ -147,11 +149,14 @@ class RunResult:
                      "the landing's loads are in the peaks")
         return w
 
-    def plot(self, path: "str | Path") -> None:
-        """Joint-force histories beside the risk curve, saved to ``path`` (PNG)."""
-        from ..analysis.plotting import plot_run
+    def plot(self, path: "str | Path") -> list[Path]:
+        """Joint-force histories beside the risk curve, saved to ``path`` (PNG), and the load paths
+        at T12/L1 and L5/S1 stacked beside it (``<stem>_load_paths.png``); returns both files."""
+        from ..analysis.load_paths import load_path_plot_file
+        from ..analysis.plotting import plot_load_paths, plot_run
 
-        plot_run(self, path)
+        title = f"{self.subject} {self.activation}, {self.pulse.name} ({self.seat} seat)"
+        return [plot_run(self, path), plot_load_paths(self.time, self.rec, load_path_plot_file(path), title=title)]
 
 
 def run(pulse: "str | Pulse" = "faa-25.562-b1", subject: "str | int" = "M50",

@@ -23,9 +23,13 @@ import math
 import numpy as np
 
 from ..errors import InputError
-from ..kernels.layout import J_T12L1, OUT_FZ
+from ..analysis.load_paths import PATH_COLUMNS
+from ..kernels.layout import J_T12L1, OUT_FZ, OUT_IAP, OUT_MUSCLE, ST_F0, ST_GROUP
+from ..model.muscles import group_table
 from ..model.occupant import Occupant
 from ..parameters import constants as C
+from ..parameters.anatomy import GROUPS
+from ..parameters.study_variables import study_variables
 from ..parameters.tables import read_table
 from ..solve.simulation import Simulation
 
@@ -105,10 +109,33 @@ def era_ratios() -> dict:
     return out
 
 
+def _tetanus(subject: str) -> Simulation:
+    """``subject`` supine (no gravity along the spine, sacrum held), all eleven groups fully active,
+    at its static equilibrium."""
+    return Simulation(Occupant(subject, list(np.ones(11))).model("standing", gravity=0.0))
+
+
 def tetanic_force(subject: str) -> float:
     """T12/L1 compression (N) of ``subject`` under full tetanus of all eleven groups, supine."""
-    model = Occupant(subject, list(np.ones(11))).model("standing", gravity=0.0)
-    return float(Simulation(model).static_out[OUT_FZ + J_T12L1])
+    return float(_tetanus(subject).static_out[OUT_FZ + J_T12L1])
+
+
+def tetanus_strength(subject: str) -> dict:
+    """What the tetanic T12/L1 force is made of: per group its PCSA (cm2 per side, the subject's),
+    maximal force F0 = PCSA sigma_max (both sides), tension at tetanus, and the PCSA's source
+    (``data/muscle_groups.csv``); and the load paths across T12/L1 at tetanus (N, compression
+    positive: the strands' pull, and what the IAP and the passive tissue take off the joint)."""
+    sim = _tetanus(subject)
+    m, out = sim.model, sim.static_out
+    rows = group_table()
+    groups = {}
+    for i, g in enumerate(GROUPS):
+        f0 = float(np.sum(m.strands[m.strands[:, ST_GROUP] == i, ST_F0]))
+        groups[g] = {"pcsa_cm2_per_side": f0 / (2.0 * C.SIGMA_MAX) * 1e4, "F0_N": f0,
+                     "tetanus_N": float(out[OUT_MUSCLE + i]), "source": rows[g]["pcsa_source"]}
+    paths = {p: float(out[c + J_T12L1]) for p, c in PATH_COLUMNS.items()}
+    return {"subject": subject, "groups": groups, "sum_F0_N": sum(g["F0_N"] for g in groups.values()),
+            "T12L1_paths_N": paths, "iap_Pa": float(out[OUT_IAP])}
 
 
 def analysis(shape: float = C.RISK_SHAPE_M50) -> dict:
@@ -133,7 +160,16 @@ def analysis(shape: float = C.RISK_SHAPE_M50) -> dict:
                             "difference_pct": 100.0 * (scale / seed - 1.0)}
         curves[f"{sex}_1945"]["tetanic_T12L1_N"] = f_1945
         curves[f"{sex}_2010"]["tetanic_T12L1_N"] = f_2014
+        for era in (1945, 2010):
+            c = curves[f"{sex}_{era}"]
+            # the scale is proportional to the tetanic force (the shape fixed): the force the seed's
+            # scale implies, and the PCSA factor that would give it (every strand scales with PCSA)
+            c["implied_tetanic_T12L1_N"] = c["tetanic_T12L1_N"] * c["seed_scale_N"] / c["scale_N"]
+            c["pcsa_factor_needed"] = c["seed_scale_N"] / c["scale_N"]
+    pcsa = next(v for v in study_variables() if v.name == "PCSASF")
     return {"incidence": inc, "era_ratios": ratios, "shape": shape, "curves": curves,
+            "strength": {s: tetanus_strength(s) for s in ("M50", "F50")},
+            "pcsa_sf_range": [pcsa.low, pcsa.high],
             "method": "Weibayes, fixed M50 shape; failures and suspensions at the tetanic T12/L1 force "
                       "of this model (supine, all groups fully active), PCSA-scaled to 1939; 2010 by the "
                       "endplate-area ratio (body mass^(2/3))"}

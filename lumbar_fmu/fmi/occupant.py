@@ -13,7 +13,8 @@ from ..analysis.risk import driz_from_peak, t12l1_risk
 from ..errors import FmuCallError
 from ..kernels.layout import (
     J_L5S1, J_T12L1, NJ, OUT_FX, OUT_FZ, OUT_IAP, OUT_MUSCLE, OUT_MY, OUT_PELVIS_AZ, OUT_SEAT_FZ,
-    OUT_TORSO_AZ, TR_DRI_XMAX, TR_MAX_COMPRESSION, TR_PEAK_FZ,
+    OUT_PATH_ABDOMEN, OUT_PATH_IAP, OUT_PATH_MUSCLE, OUT_PATH_TISSUE, OUT_PATH_TOTAL, OUT_TORSO_AZ, TR_DRI_XMAX,
+    TR_MAX_COMPRESSION, TR_PEAK_FZ,
 )
 from ..model.occupant import Occupant
 from ..parameters import constants as C
@@ -22,7 +23,7 @@ from ..parameters.anatomy import GROUPS, JOINT_NAMES
 from ..parameters.subjects import SUBJECT_CODES
 from ..solve.simulation import CoreState, Simulation
 from .machine import FmuMachine
-from .variables import lumbar_spine_variables
+from .variables import LOAD_PATH_JOINTS, LOAD_PATH_OUTPUTS, lumbar_spine_variables
 
 _NAMES = {v: k for k, v in SUBJECT_CODES.items()}
 
@@ -50,6 +51,11 @@ def output_sources() -> dict[str, tuple[int, int]]:
     src["torso.az"] = (OUT_KIND_OUT, OUT_TORSO_AZ)
     src["pelvis.az"] = (OUT_KIND_OUT, OUT_PELVIS_AZ)
     src["valid"] = (OUT_KIND_VALID, TR_MAX_COMPRESSION)
+    columns = {"muscles": OUT_PATH_MUSCLE, "tissue": OUT_PATH_TISSUE, "iap": OUT_PATH_IAP,
+               "abdomen": OUT_PATH_ABDOMEN, "total": OUT_PATH_TOTAL}
+    for name in LOAD_PATH_JOINTS:
+        for p, _ in LOAD_PATH_OUTPUTS:
+            src[f"{name}.path.{p}"] = (OUT_KIND_OUT, columns[p] + JOINT_NAMES.index(name))
     return src
 
 

@@ -80,6 +80,18 @@ _OCCUPANT_OUTPUTS = (
 )
 
 
+#: the levels whose load paths LumbarSpine outputs, and the paths (analysis.load_paths): the axial
+#: force across the level's cut through each, along the joint's axis, compression positive
+LOAD_PATH_JOINTS = ("T12L1", "L5S1")
+LOAD_PATH_OUTPUTS = (
+    ("muscles", "axial force of the muscle strands across the level (negative: they pull, adding to Fz)"),
+    ("tissue", "axial force of the passive trunk tissue across the level"),
+    ("iap", "axial force the intra-abdominal pressure carries across the level"),
+    ("abdomen", "axial force of the abdominal contents' ties across the level"),
+    ("total", "whole axial load across the level: Fz plus the four paths"),
+)
+
+
 @cache
 def lumbar_spine_variables() -> tuple[Variable, ...]:
     """Every variable of LumbarSpine.fmu, in value-reference order."""
@@ -125,6 +137,9 @@ def lumbar_spine_variables() -> tuple[Variable, ...]:
         Variable("valid", "Boolean", "output", "discrete",
                  "true while every joint stays inside its law's valid compression range"),
     ]
+    for j in LOAD_PATH_JOINTS:
+        v += [Variable(f"{j}.path.{p}", "Real", "output", "continuous", f"{j}: {text}", "N")
+              for p, text in LOAD_PATH_OUTPUTS]
     return tuple(v)
 
 

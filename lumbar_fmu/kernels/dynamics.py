@@ -20,14 +20,15 @@ from seats.elements import bottomed, element_force
 from seats.parameters import SP_KIND, SP_MASS
 
 from .iap import apply_iap
-from .joints import axial_force, bending_moment, joint_gap
+from .joints import axial_force, bending_moment, joint_axis, joint_gap
 from .layout import (
     ABDOMEN, CP_CN, CP_CT, CP_KN, CP_KT, CP_RX, CP_RZ, CP_X0, CP_Z0, IP_ON, JL_CAX, JL_CB, JL_CS,
     JL_KB, JL_KB0, JL_KC, JL_KS, JL_KT, JL_PHI0, JL_PHIREF, JL_TOE, MODE_POTTED, NB, NG, NJ, NQ,
     OPT_G, OPT_MODE, OPT_MU, OPT_POSTURE_C, OPT_POSTURE_K, OPT_TORSO_RX, OPT_TORSO_RZ, OUT_BOTTOM,
     OUT_COMPRESSION, OUT_DRIVER_Z, OUT_EABS, OUT_FX, OUT_FZ, OUT_MUSCLE, OUT_MY, OUT_PAN_AZ,
-    OUT_PELVIS_AZ, OUT_SEAT_ACC, OUT_SEAT_FEL, OUT_SEAT_FZ, OUT_SEAT_S, OUT_SEAT_V, OUT_STROKE,
-    OUT_TORSO_AZ, SACRUM, T11, TI_BODY, TI_C, TI_D0X, TI_D0Z, TI_K, TI_RX, TI_RZ,
+    OUT_PATH_ABDOMEN, OUT_PATH_IAP, OUT_PATH_MUSCLE, OUT_PATH_TISSUE, OUT_PATH_TOTAL, OUT_PELVIS_AZ, OUT_SEAT_ACC,
+    OUT_SEAT_FEL, OUT_SEAT_FZ, OUT_SEAT_S, OUT_SEAT_V, OUT_STROKE, OUT_TORSO_AZ, SACRUM, T11,
+    TI_BODY, TI_C, TI_D0X, TI_D0Z, TI_K, TI_RX, TI_RZ,
 )
 from .planar import FAST, cos_sin, rotate
 from .strands import apply_strands
@@ -106,8 +107,14 @@ def evaluate(q: np.ndarray, v: np.ndarray, drv: np.ndarray, drv_acc: float, act:
     acc[3 * T11 + 2] -= mp
     acc[3 * SACRUM + 2] += mp
 
-    # abdominal ties (linear spring-dampers, abdomen to a point on a vertebra or the pelvis)
+    # abdominal ties (linear spring-dampers, abdomen to a point on a vertebra or the pelvis). For the
+    # load paths the ties' force on each vertebra b (1 ... T11) is summed into the slots of joint
+    # b - 1 of OUT_PATH_ABDOMEN (x) and OUT_PATH_TOTAL (z), which the load-path loop below reads
+    # and then overwrites with the paths
     a = ABDOMEN
+    for j in range(NJ):
+        out[OUT_PATH_ABDOMEN + j] = 0.0
+        out[OUT_PATH_TOTAL + j] = 0.0
     for k in range(ties.shape[0]):
         b = int(ties[k, TI_BODY])
         rx, rz = rotate(ties[k, TI_RX], ties[k, TI_RZ], work[b], work[NB + b])
@@ -123,6 +130,9 @@ def evaluate(q: np.ndarray, v: np.ndarray, drv: np.ndarray, drv_acc: float, act:
         acc[3 * b] += fx
         acc[3 * b + 1] += fz
         acc[3 * b + 2] += rz * fx - rx * fz
+        if b > SACRUM:
+            out[OUT_PATH_ABDOMEN + b - 1] += fx
+            out[OUT_PATH_TOTAL + b - 1] += fz
 
     # seat contact (compression only; the fore-aft restraint is Coulomb-limited)
     pan_z = drv[0]
@@ -179,6 +189,10 @@ def evaluate(q: np.ndarray, v: np.ndarray, drv: np.ndarray, drv_acc: float, act:
         out[OUT_PAN_AZ] = drv_acc
 
     # muscles, passive trunk tissue, intra-abdominal pressure (outputs stay 0 in the bare model)
+    tx = 0.0
+    tz = 0.0
+    ix = 0.0
+    iz = 0.0
     if strands is not None:
         t_abd = 0.0
         if strands.shape[0] > 0:
@@ -189,10 +203,46 @@ def evaluate(q: np.ndarray, v: np.ndarray, drv: np.ndarray, drv_acc: float, act:
             for gi in range(NG):
                 out[OUT_MUSCLE + gi] = mcache[NQ + gi]
             t_abd = mcache[NQ + NG]
+        # the tissue columns and the pressure join the pelvis and T11, across every cut: their
+        # force on the part above is minus their force on the pelvis
+        px = acc[3 * SACRUM]
+        pz = acc[3 * SACRUM + 1]
         if tissue.shape[0] > 0:
             apply_tissue(q, work, tissue, branch, acc, out)
+        tx = px - acc[3 * SACRUM]
+        tz = pz - acc[3 * SACRUM + 1]
         if iap[IP_ON] != 0.0:
             apply_iap(q, work, iap, t_abd, acc, out)
+        ix = px - tx - acc[3 * SACRUM]
+        iz = pz - tz - acc[3 * SACRUM + 1]
+
+    # load paths across each joint's cut, top down: on the part above (bodies j + 1 ... T11) the
+    # strands' net force (those within the part cancel; none inserts on the abdomen), the ties'
+    # force on those bodies, and the tissue's and the pressure's, along the joint's axis
+    mx = 0.0
+    mz = 0.0
+    ax = 0.0
+    az = 0.0
+    for k in range(NJ):
+        j = NJ - 1 - k
+        cb, sb = joint_axis(jg, j, work[j], work[NB + j])
+        ax += out[OUT_PATH_ABDOMEN + j]
+        az += out[OUT_PATH_TOTAL + j]
+        path = ax * sb + az * cb
+        out[OUT_PATH_ABDOMEN + j] = path
+        path += out[OUT_FZ + j]
+        if strands is not None:
+            mx += mcache[3 * j + 3]
+            mz += mcache[3 * j + 4]
+            out[OUT_PATH_MUSCLE + j] = mx * sb + mz * cb
+            out[OUT_PATH_TISSUE + j] = tx * sb + tz * cb
+            out[OUT_PATH_IAP + j] = ix * sb + iz * cb
+            path += out[OUT_PATH_MUSCLE + j] + out[OUT_PATH_TISSUE + j] + out[OUT_PATH_IAP + j]
+        else:
+            out[OUT_PATH_MUSCLE + j] = 0.0
+            out[OUT_PATH_TISSUE + j] = 0.0
+            out[OUT_PATH_IAP + j] = 0.0
+        out[OUT_PATH_TOTAL + j] = path
 
     potted = opt[OPT_MODE] == MODE_POTTED
     for i in range(3 * NB):

@@ -61,6 +61,13 @@ def bending_energy(phi: float, kb: float, kb0: float, phiref: float) -> float:
 
 
 @njit(cache=True, inline="always")
+def joint_axis(jg: np.ndarray, j: int, cl: float, sl: float) -> tuple[float, float]:
+    """(cb, sb): cos and sin of the lower body's pitch plus joint ``j``'s tilt alpha, for a lower
+    body of pitch cos ``cl``, sin ``sl``. The joint's axial direction in the world is (sb, cb)."""
+    return cl * jg[j, JG_CA] - sl * jg[j, JG_SA], sl * jg[j, JG_CA] + cl * jg[j, JG_SA]
+
+
+@njit(cache=True, inline="always")
 def joint_gap(q: np.ndarray, jg: np.ndarray, j: int, cl: float, sl: float, cu: float, su: float
     ) -> tuple:
     """World levers of joint ``j`` on its lower and upper bodies, the gap between the two joint
@@ -71,6 +78,5 @@ def joint_gap(q: np.ndarray, jg: np.ndarray, j: int, cl: float, sl: float, cu: f
     rux, ruz = rotate(jg[j, JG_RUP_X], jg[j, JG_RUP_Z], cu, su)
     dx = q[3 * up] + rux - q[3 * lo] - rlx
     dz = q[3 * up + 1] + ruz - q[3 * lo + 1] - rlz
-    cb = cl * jg[j, JG_CA] - sl * jg[j, JG_SA]
-    sb = sl * jg[j, JG_CA] + cl * jg[j, JG_SA]
+    cb, sb = joint_axis(jg, j, cl, sl)
     return rlx, rlz, rux, ruz, dx, dz, cb, sb

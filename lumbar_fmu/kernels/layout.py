@@ -113,7 +113,17 @@ OUT_TISSUE = OUT_IAP + 1           # 2: passive column tension (N)
 OUT_SEAT = OUT_TISSUE + 2          # seat: pan displacement (m), pan rate (m/s), pan absolute
 (OUT_SEAT_S, OUT_SEAT_V, OUT_PAN_AZ, OUT_SEAT_FEL, OUT_STROKE, OUT_EABS, OUT_BOTTOM,
  OUT_SEAT_ACC) = range(OUT_SEAT, OUT_SEAT + 8)  # acceleration, element force (N), stroke, energy, bottomed, rel. acc.
-NOUT = OUT_SEAT + 8
+# Load paths (NJ each): the axial force that crosses the cut at each joint through the muscle
+# strands, the passive tissue columns, the intra-abdominal pressure and the abdominal ties, on the
+# part above the cut (bodies j + 1 ... T11; the abdomen counts below), along the joint's axis,
+# compression positive (a strand in tension pulls the upper part down: a negative share). With the
+# joint's own Fz they sum to the whole axial load across the cut (kernels/dynamics.py).
+OUT_PATH_MUSCLE = OUT_SEAT + 8
+OUT_PATH_TISSUE = OUT_PATH_MUSCLE + NJ
+OUT_PATH_IAP = OUT_PATH_TISSUE + NJ
+OUT_PATH_ABDOMEN = OUT_PATH_IAP + NJ
+OUT_PATH_TOTAL = OUT_PATH_ABDOMEN + NJ  # NJ: the sum of the five, the whole axial load across the cut
+NOUT = OUT_PATH_TOTAL + NJ
 
 # Running quantities since t = 0 (the FMU's peaks, risk, DRIz come from these)
 TR_PEAK_FZ = 0               # NJ: max compression

@@ -271,6 +271,23 @@ def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated"
                  tissue, iap_arr, q_ref, bone_cg, muscles, seat_arr, kind)
 
 
+def sacral_drive(model: Model, q: np.ndarray) -> Model:
+    """The potted boundary of the study's full-model experiment (brief section 9) on a ``standing``
+    ``model`` at its gravity equilibrium ``q``: T12 and T11 (with the torso) fixed where the
+    preload put them, the sacrum driven axially from its place, L1-L5 and the abdomen free. Every
+    force stays as it was, so ``q`` is still the static equilibrium of the free bodies."""
+    if model.boundary != "standing":
+        raise InputError(f"the sacral drive starts from the standing model, not {model.boundary}")
+    free = np.zeros(3 * NB)
+    for b in range(SACRUM + 1, T12):  # L5 ... L1
+        free[3 * b:3 * b + 3] = 1.0
+    free[3 * ABDOMEN:3 * ABDOMEN + 2] = 1.0
+    opt = model.opt.copy()
+    opt[OPT_MODE] = MODE_POTTED
+    opt[OPT_SACRUM_Z0] = q[3 * SACRUM + 1]
+    return dataclasses.replace(model, boundary="potted", free=free, imass=free / model.mass, opt=opt)
+
+
 def _abdominal_ties(mass: np.ndarray, q_ref: np.ndarray) -> np.ndarray:
     """Spring-dampers from the abdominal mass to T12-L5 (at their CGs) and to the pelvic floor."""
     m = mass[3 * ABDOMEN]

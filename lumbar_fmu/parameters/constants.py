@@ -307,6 +307,19 @@ TARGET_SUBFAILURE_PEAK = 924.0
 TARGET_FAILURE_PEAK = 4809.0
 TARGET_FAILURE_ENERGY = 34.5
 TARGET_FAILURE_RISK = 0.41
+#: The seed's per-level trend of the sub-failure peaks: compression rises from T12/L1 to L5/S1,
+#: "about 930-1200 N" (brief section 9).
+STUDY_SUBFAILURE_LEVEL_RANGE = (930.0, 1200.0)
+#: The seed's whole-model sub-failure predictions (seed chapter 5.3.2, as issue 13 quotes them):
+#: T12/L1 peaks of M50 relaxed, M50 tensed, F85 relaxed, and the M50 relaxed value the seed sets
+#: the F85 one against (N). Validation references, not calibration targets.
+STUDY_SUBFAILURE_RELAXED = 245.0
+STUDY_SUBFAILURE_TENSED = 2487.0
+STUDY_SUBFAILURE_F85_RELAXED = 1266.0
+STUDY_SUBFAILURE_M50_RELAXED_VS_F85 = 258.0
+#: T12/L1 compression of the tensed M50 under gravity alone, standing (seed chapter 7, via issue
+#: 13): 2623 N, a 7 % risk.
+STUDY_GRAVITY_TENSED_T12L1 = 2623.0
 
 # --------------------------------------------------------------------------------------------------
 # Injury risk and criteria (brief section 8)

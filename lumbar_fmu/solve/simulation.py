@@ -99,11 +99,17 @@ class Simulation:
     given one is checked against the model's stable limit (``timestep.check_step``) unless
     ``check_dt`` is off (a study whose step was checked for the stiffest of its cases).
     ``advance`` takes any whole number of steps with an input table, ``advance_hold`` takes one host
-    communication step with the input held constant.
+    communication step with the input held constant. ``start``: positions at (or next to) the
+    static equilibrium of ``model``, whose IAP baseline it already carries (a preloaded state, e.g.
+    the potted full model's): the equilibrium is solved from there, the baseline kept.
     """
 
-    def __init__(self, model: Model, dt: float | None = None, check_dt: bool = True):
-        self.q_static, self.model = static_equilibrium(model)
+    def __init__(self, model: Model, dt: float | None = None, check_dt: bool = True,
+                 start: np.ndarray | None = None):
+        if start is None:
+            self.q_static, self.model = static_equilibrium(model)
+        else:
+            self.q_static, self.model = static_equilibrium(model, baseline=False, q_start=start)
         if dt is None:
             dt = default_step(self.model, self.q_static)
         elif check_dt:

@@ -32,7 +32,7 @@ from ..analysis.summary import track_peaks
 from seats.parameters import SeatError, check_kind, values
 
 from ..errors import CaseError, LumbarFmuError, require, seat_error
-from ..experiments.potted import sacral_input
+from ..experiments.potted import potted_simulation, sacral_input
 from ..experiments.pulses import parse_pulse
 from ..kernels.layout import (
     J_L5S1, J_T12L1, NJ, SEAT_E, SEAT_P, TR_BOTTOM, TR_DRI_XMAX, TR_MAX_COMPRESSION, TR_MIN_IAP,
@@ -58,7 +58,12 @@ CACHE_SIZE = 64
 #: the potted spine's run (s): the sacral pulse (24 ms) and its rebound
 POTTED_DURATION = 0.040
 _VARIABLES = {v.name for v in study_variables()}
+#: the study variables of the occupant's geometry and mass distribution, at their nominal values:
+#: a seated case off them gets its own activation state (``own_state``)
+_POSTURE_NOMINAL = {v.name: v.nominal for v in study_variables()
+                    if v.name.startswith("CG") or v.name in ("torsox", "torsoz", "VmassSF", "InertSF")}
 _cache: "OrderedDict[tuple, Simulation]" = OrderedDict()
+_states: "OrderedDict[tuple, object]" = OrderedDict()
 _inputs_cache: "OrderedDict[tuple, tuple]" = OrderedDict()
 
 
@@ -141,15 +146,42 @@ def _simulation(c: dict, seat_params: dict, variables: dict) -> Simulation:
         sim.reset()
         return sim
     joints, muscles, body = model_parameters(variables)
-    occ = Occupant(get_subject(c["subject"]).name, c["activation"], bool(c["muscles"]), bool(c["iap"]))
-    model = occ.model(boundary, joints=joints, muscle_params=muscles, body=body,
-                      seat=c["seat"] if boundary == "seated" else "rigid", seat_params=seat_params or None)
+    subject = get_subject(c["subject"]).name
+    activation = own_state(c, subject, variables, joints, muscles, body)
+    occ = Occupant(subject, activation, bool(c["muscles"]), bool(c["iap"]))
     # a study's own step (sensitivity.study_step) was checked at the stiffest corner of its ranges
-    sim = Simulation(model, dt, check_dt=not c.get("dt_checked", False))
+    check_dt = not c.get("dt_checked", False)
+    if boundary == "potted":
+        sim = potted_simulation(occ, dt, check_dt, joints=joints, muscle_params=muscles, body=body)
+    else:
+        model = occ.model(boundary, joints=joints, muscle_params=muscles, body=body, seat=c["seat"],
+                          seat_params=seat_params or None)
+        sim = Simulation(model, dt, check_dt=check_dt)
     _cache[key] = sim
     if len(_cache) > CACHE_SIZE:
         _cache.popitem(last=False)
     return sim
+
+
+def own_state(c: dict, subject: str, variables: dict, joints: object, muscles: object, body: object) -> object:
+    """The activation of a case: a seated case with the musculature whose geometry or mass
+    distribution differs from the nominal (``POSTURE_VARIABLES``) holds its posture with its own
+    relaxed or tensed state, found by the study's optimisation for its body (``activation.optimise``,
+    cached per distinct sample); any other case takes its named state."""
+    act = c["activation"]
+    if (c["experiment"] != "seated" or not c["muscles"] or act not in ("relaxed", "tensed")
+            or all(variables.get(k, v) == v for k, v in _POSTURE_NOMINAL.items())):
+        return act
+    key = (subject, act, tuple(sorted(variables.items())))
+    if key not in _states:
+        from ..experiments.activation import optimise
+
+        r = optimise(subject, act, muscles, body=body, joints=joints)
+        # a state that does not hold the standing posture is no better than the named one
+        _states[key] = [float(a) for a in r.activations] if r.check.ok else act
+        if len(_states) > CACHE_SIZE:
+            _states.popitem(last=False)
+    return _states[key]
 
 
 def _inputs(c: dict, sim: Simulation) -> tuple[np.ndarray, float]:
@@ -212,6 +244,9 @@ def run_case(case: dict) -> dict:
         "seat_force_peak": tr[TR_SEAT_FEL] if c["seat"] != "rigid" else math.nan,
         "seat_bottomed": bool(tr[TR_BOTTOM] > 0.5),
         "duration_s": duration, "dt_s": sim.dt, "status": 0,
+        # whether the case held its posture with a state of its own (``own_state``)
+        "own_state": bool(c["muscles"]) and not np.array_equal(
+            sim.model.targets, Occupant(c["subject"], c["activation"], True, bool(c["iap"])).targets()),
     })
     return {k: (float(v) if isinstance(v, (np.floating, float)) else v) for k, v in out.items()}
 

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..analysis.summary import json_text
 from ..errors import InputError
+from ..experiments.potted import potted_simulation
 from ..model.occupant import Occupant
 from ..model.study_parameters import model_parameters
 from ..parameters.anatomy import CONTRACT_JOINTS
@@ -62,9 +63,10 @@ def study_step(experiment: str = "subfailure", subject: str = "M50", activation:
     corner = {v.name: (v.high if _STIFF_CORNER[v.name] == "high" else v.low)
               for v in study_variables() if v.name in _STIFF_CORNER}
     joints, muscles, body = model_parameters(corner)
-    boundary = "seated" if experiment == "seated" else "potted"
-    model = Occupant(subject, activation).model(boundary, joints=joints, muscle_params=muscles, body=body)
-    return default_step(model)
+    occ = Occupant(subject, activation)
+    if experiment != "seated":
+        return potted_simulation(occ, joints=joints, muscle_params=muscles, body=body).dt
+    return default_step(occ.model("seated", joints=joints, muscle_params=muscles, body=body))
 
 
 def sensitivity_cases(n: int, seed: int, experiment: str = "subfailure", dt: float | None = None,

@@ -57,7 +57,14 @@ def _run(args: dict) -> dict:
     for k, v in j["seat"].items():
         if isinstance(v, (int, float)):  # not the name, nor the stroking seat's explanatory note
             out[f"seat.{k}"] = float(v)
+    out.update(_load_paths(j["load_paths"], ("T12L1", "L5S1")))
     return out
+
+
+def _load_paths(block: dict, levels: tuple[str, ...]) -> dict:
+    """The load paths at ``levels``: each path's force at rest and at the level's peak (N)."""
+    return {f"{lvl}.path.{p}.{when}": block[lvl][when][f"{p}_N"] for lvl in levels for when in ("static", "at_peak")
+            for p in ("joint", "muscles", "tissue", "iap", "abdomen", "total")}
 
 
 def _potted(args: dict) -> dict:
@@ -71,6 +78,7 @@ def _potted(args: dict) -> dict:
     out = {k: v for k, v in _joints(e.track, static).items() if not k.startswith("T11T12")}
     out.update({"energy_at_peak": e.energy_at_peak, "risk_T12L1": e.risk, "D": e.peak_displacement,
                 "status": e.status})
+    out.update(_load_paths(e.to_json()["load_paths"], ("T12L1", "L5S1")))
     return out
 
 

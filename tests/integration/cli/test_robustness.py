@@ -198,7 +198,7 @@ def test_a_seat_runs_plot_names_the_floor_and_the_seat(tmp_path, monkeypatch):
     monkeypatch.setattr(plotting, "_save", lambda fig, path, dpi=120: (figures.append(fig), save(fig, path, dpi))[1])
     run("halfsine:10g:80ms", seat="stroking").plot(tmp_path / "seat.png")
     run("halfsine:10g:80ms").plot(tmp_path / "rigid.png")
-    seat, rigid = figures
+    seat, _, rigid, _ = figures  # each run's plot, then its load paths
     assert "floor acceleration / seat-pan acceleration (g)" in [ax.get_ylabel() for ax in seat.axes]
     assert "on the floor under the stroking seat" in seat.axes[0].get_title()
     assert [ln.get_label() for ln in seat.axes[-1].get_lines()] == ["floor acceleration", "seat-pan acceleration"]

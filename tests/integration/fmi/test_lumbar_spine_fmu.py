@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from fmu_host import DISCARD, ERROR, FATAL, HEADER, OK, Host, in_subprocess, json_line
 
+from lumbar_fmu.experiments.pulses import parse_pulse
 from lumbar_fmu.experiments.seated import run
 from lumbar_fmu.fmi.fmpy_run import OUTPUTS, simulate_pulse
 from lumbar_fmu.kernels.layout import OUT_FZ
@@ -540,3 +541,35 @@ def test_accelerometer_input_and_fore_aft_input_match_the_api(lumbar_fmu_path, t
     vertical.write_text("time,az\n" + "\n".join(rows) + "\n")
     flat = run(str(vertical), accelerometer_input=True, duration=stop)
     assert abs(flat.peak["L5S1"]["Fx"] - api.peak["L5S1"]["Fx"]) > 20.0
+
+
+def test_load_path_outputs_match_the_api(lumbar_fmu_path):
+    # the FMU's T12/L1 and L5/S1 load paths: the same core as the API, every communication point
+    from lumbar_fmu.fmi.variables import LOAD_PATH_JOINTS, LOAD_PATH_OUTPUTS
+    from lumbar_fmu.kernels.layout import OUT_PATH_ABDOMEN, OUT_PATH_IAP, OUT_PATH_MUSCLE, OUT_PATH_TISSUE
+    from lumbar_fmu.model.occupant import Occupant
+    from lumbar_fmu.solve.simulation import Simulation
+
+    names = [f"{j}.path.{p}" for j in LOAD_PATH_JOINTS for p, _ in LOAD_PATH_OUTPUTS]
+    h, n = 1e-3, 120
+    res = simulate_pulse(lumbar_fmu_path, PULSE, stop_time=n * h, output_interval=h,
+                         output=names + ["T12L1.Fz", "L5S1.Fz"], start_values={"activation": 2})
+    sim = Simulation(Occupant("M50", "tensed").model("seated"))
+    cols = {"muscles": OUT_PATH_MUSCLE, "tissue": OUT_PATH_TISSUE, "iap": OUT_PATH_IAP, "abdomen": OUT_PATH_ABDOMEN}
+    p = parse_pulse(PULSE)
+    api = {k: [] for k in names}
+    for k in range(n):
+        sim.advance_hold(h, float(p.az(np.array([k * h]))[0]), 0.0)
+        for j in LOAD_PATH_JOINTS:
+            jj = JOINT_NAMES.index(j)
+            for path, col in cols.items():
+                api[f"{j}.path.{path}"].append(sim.out[col + jj])
+            api[f"{j}.path.total"].append(sim.out[OUT_FZ + jj] + sum(sim.out[c + jj] for c in cols.values()))
+    for name in names:
+        ref = np.array(api[name])
+        got = res[name][1:]  # after each step (row 0: the state at rest)
+        assert np.max(np.abs(got - ref)) <= 1e-6 * np.max(np.abs(ref)) + 1e-6, name
+    for j in LOAD_PATH_JOINTS:
+        parts = res[f"{j}.Fz"] + sum(res[f"{j}.path.{q}"] for q in cols)
+        np.testing.assert_allclose(parts, res[f"{j}.path.total"], rtol=1e-9, atol=1e-6)
+    assert np.min(res["T12L1.path.muscles"]) < -1000.0  # tensed: the strands pull across T12/L1

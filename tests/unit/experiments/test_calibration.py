@@ -41,9 +41,12 @@ def test_the_constants_solve_the_calibration():
 
 def test_validation_against_the_study():
     # the brief's bands (validation, not the regression net): every calibration case passes
-    from lumbar_fmu.experiments.validation import validate
+    from lumbar_fmu.studies.validation import select, validate
 
-    rows = validate()
+    names = ["sub-failure T12/L1 peak (D = 3 mm)", "sub-failure T12/L1 peak time", "failure T12/L1 peak",
+             "failure strain energy at the peak", "failure T12/L1 risk"]
+    rows = validate(select(names))
+    assert [r["name"] for r in rows] == names
     assert [r["name"] for r in rows if not r["pass"]] == []
     assert {r["source"].split(" (")[0] for r in rows} == {"brief section 9"}
 

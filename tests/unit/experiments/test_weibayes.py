@@ -46,3 +46,41 @@ def test_weibayes_analysis_against_the_study_table():
         assert c["seed_scale_N"] == SEED_SCALES[name]  # risk_weibull.csv (seed Table 15)
     # a population whose muscles were weaker (1939 PCSA) broke at a lower force
     assert j["curves"]["male_1945"]["scale_N"] < j["curves"]["male_2010"]["scale_N"]
+
+
+def test_tetanus_strength_adds_up_and_explains_the_gap():
+    from lumbar_fmu.experiments.weibayes import tetanic_force, tetanus_strength
+    from lumbar_fmu.model.muscles import group_table
+    from lumbar_fmu.parameters import constants as C
+
+    st = tetanus_strength("M50")
+    rows = group_table()
+    for g, v in st["groups"].items():
+        # F0 = PCSA (both sides) x sigma_max, the PCSA its table's, the tension at most F0 plus fibre damping
+        assert v["pcsa_cm2_per_side"] == pytest.approx(float(rows[g]["pcsa_cm2"]), rel=1e-9)
+        assert v["F0_N"] == pytest.approx(2 * float(rows[g]["pcsa_cm2"]) * 1e-4 * C.SIGMA_MAX, rel=1e-9)
+        assert 0.0 < v["tetanus_N"] <= 1.05 * v["F0_N"]  # F0, plus the passive force of a stretched fibre
+        assert v["source"] == rows[g]["pcsa_source"]
+    p = st["T12L1_paths_N"]
+    # supine, no gravity, at rest: the paths across T12/L1 cancel, the joint carries the strands'
+    # pull less what the IAP and the tissue take
+    assert sum(p.values()) == pytest.approx(0.0, abs=1e-6)
+    assert p["joint"] == pytest.approx(tetanic_force("M50"), rel=1e-12)
+    assert p["muscles"] < -p["joint"] < 0.0 and p["iap"] > 0.0
+    j = analysis()
+    c = j["curves"]["male_2010"]
+    assert c["implied_tetanic_T12L1_N"] == pytest.approx(c["tetanic_T12L1_N"] * SEED_SCALES["male_2010"] / c["scale_N"])
+    assert c["pcsa_factor_needed"] > j["pcsa_sf_range"][1]  # outside the study's PCSA range: not applied
+
+
+def test_each_sample_can_have_its_own_optimised_state():
+    # a posterior torso offset: the optimisation on that body holds the standing torso within 3 mm
+    from lumbar_fmu.experiments.activation import optimise
+    from lumbar_fmu.model.parameter_sets import BodyParameters
+    from lumbar_fmu.parameters import constants as C
+
+    r = optimise("M50", "relaxed", body=BodyParameters(torso_dx=-0.04))
+    assert r.check.ok and abs(r.check.torso_dx) <= C.TORSO_AP_LIMIT * 1.0001
+    default = optimise("M50", "relaxed")
+    # the offset torso needs its flexors (rectus abdominis, obliques), the reference one does not
+    assert r.activations[2] > 10 * default.activations[2]

@@ -50,3 +50,25 @@ def test_bad_case_is_reported_not_lost():
     assert "unknown pulse" in df["error"][1] and "unknown experiment" in df["error"][2]
 
 
+
+
+def test_a_seated_sample_with_its_own_body_holds_its_posture_with_its_own_state():
+    from lumbar_fmu.experiments.activation import optimise
+    from lumbar_fmu.model.study_parameters import model_parameters
+
+    base = {"pulse": "halfsine:8g:60ms", "duration": 0.1}
+    nominal = run_case(base)
+    assert nominal["own_state"] is False  # the nominal body: the named relaxed state
+    shifted = run_case({**base, "torsox": -0.03})
+    assert shifted["status"] == 0 and shifted["own_state"] is True
+    # the state is the study's optimisation for that body: the same case with those activations
+    # given explicitly is the same run, and it differs from the nominal body's
+    joints, muscles, body = model_parameters({"torsox": -0.03})
+    r = optimise("M50", "relaxed", muscles, body=body, joints=joints)
+    assert r.check.ok
+    explicit = run_case({**base, "torsox": -0.03, "activation": [float(a) for a in r.activations]})
+    assert explicit["T12L1.Fz_peak"] == shifted["T12L1.Fz_peak"]
+    assert explicit["own_state"] is False
+    assert abs(shifted["T12L1.Fz_peak"] / nominal["T12L1.Fz_peak"] - 1.0) > 1e-3
+    # potted cases keep their named state (the study's sensitivity experiment)
+    assert run_case({"experiment": "subfailure", "torsox": -0.03})["own_state"] is False
