@@ -43,6 +43,7 @@ def static_equilibrium(model: Model, hold_posture: bool | None = None, tol: floa
     baseline is equilibrated first: with no active muscle, the reference volume V_ref is solved so
     that the pressure at rest equals the baseline (933 Pa), and the model returned carries that V_ref
     for every activation (``baseline=False`` skips that step for a model that carries it already).
+    A body that has no rest without active muscle takes the baseline at its own activation.
     ``q_start``: a starting guess (default: the reference posture). Raises ``EquilibriumError`` when
     the residual does not fall below ``tol`` (N) or when the tangent stiffness at the solution is
     not stable.
@@ -59,8 +60,13 @@ def static_equilibrium(model: Model, hold_posture: bool | None = None, tol: floa
         sink = model.total_mass * model.opt[OPT_G] / float(np.sum(model.cps[:, CP_KN]))
         q_start[1::3] += (s0 - sink) * model.free[1::3]
     if baseline and model.iap[IP_ON] != 0.0:
-        baseline = model.with_targets(np.zeros(NG))
-        _, base = _solve(baseline, hold_posture, tol, max_iter, free_vref=True, q_start=q_start)
+        try:
+            _, base = _solve(model.with_targets(np.zeros(NG)), hold_posture, tol, max_iter, free_vref=True,
+                             q_start=q_start)
+        except EquilibriumError:
+            # a body that cannot rest without active muscle (a torso CG far behind its nominal
+            # place): the baseline is equilibrated at rest at the model's own activation instead
+            _, base = _solve(model, hold_posture, tol, max_iter, free_vref=True, q_start=q_start)
         iap = model.iap.copy()
         iap[IP_VREF] = base.iap[IP_VREF]
         model = dataclasses.replace(model, iap=iap)

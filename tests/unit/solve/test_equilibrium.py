@@ -79,3 +79,26 @@ def test_unstable_posture_is_reported():
     opt[OPT_POSTURE_K] = 0.0
     with pytest.raises(EquilibriumError, match="unstable"):
         static_equilibrium(dataclasses.replace(model, jl=jl, opt=opt))
+
+
+def test_a_body_that_cannot_rest_without_muscle_rests_with_its_own_state():
+    # the torso CG 4 cm behind its nominal place: neither the relaxed state nor no activation at all
+    # holds the seated occupant; its own optimised state does, the IAP baseline then taken at that
+    # activation (933 Pa at rest)
+    from lumbar_fmu.experiments.activation import optimise
+    from lumbar_fmu.kernels.layout import OUT_IAP
+    from lumbar_fmu.model.occupant import Occupant
+    from lumbar_fmu.model.study_parameters import model_parameters
+    from lumbar_fmu.solve.tangent import forces_and_outputs
+
+    joints, muscles, body = model_parameters({"torsox": -0.04})
+    named = Occupant("M50", "relaxed").model("seated", joints=joints, muscle_params=muscles, body=body)
+    with pytest.raises(EquilibriumError):
+        static_equilibrium(named)
+    state = optimise("M50", "relaxed", muscles, body=body, joints=joints)
+    own = Occupant("M50", list(state.activations)).model("seated", joints=joints, muscle_params=muscles, body=body)
+    q, solved = static_equilibrium(own)
+    f, out = forces_and_outputs(solved, q)
+    assert np.max(np.abs(f[solved.free > 0])) < 1e-6
+    assert out[OUT_IAP] == pytest.approx(C.IAP_BASELINE, rel=1e-6)
+    assert np.max(np.abs(q[5:3 * 8:3])) < 0.05  # the lumbar pitches stay near the posture (rad)
