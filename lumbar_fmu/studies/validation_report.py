@@ -81,10 +81,12 @@ def _bars_figure(rows: list[dict], experiment: str, title: str, path: Path) -> P
         tol = r["tolerance"] if r["relative"] else r["tolerance"] / abs(r["reference"] or 1.0)
         ax.barh(k, ratio, color="#21918c" if r["pass"] else "#c0392b")
         ax.plot([1 - tol, 1 + tol], [k, k], "|-", color="k", lw=1)
-        ax.text(max(ratio, 0) + 0.02, k, f"{_fmt(r['model'])} / {_fmt(r['reference'])} {r['unit']}", va="center",
-                fontsize=8)
+        ax.text(max(ratio if math.isfinite(ratio) else 0.0, 1 + tol) + 0.05, k,
+                f"{_fmt(r['model'])} / {_fmt(r['reference'])} {r['unit']}", va="center", fontsize=8)
     ax.axvline(1.0, color="0.3", lw=0.8)
     ax.set_yticks(range(len(sel)), [r["name"] for r in sel], fontsize=8)
+    ax.invert_yaxis()  # the report's order, top down
+    ax.set_xlim(0, ax.get_xlim()[1] * 1.25)
     ax.set_xlabel("model / study (the bar: its tolerance)")
     ax.set_title(title, fontsize=10)
     ax.grid(alpha=0.3, axis="x")
