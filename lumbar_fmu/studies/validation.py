@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..analysis.risk import driz_from_peak
+from ..errors import MissingExtraError, require
 from ..experiments.potted import sacral_displacement
 from ..experiments.weibayes import analysis as weibayes_analysis
 from ..kernels.layout import J_L5S1, J_T12L1, NOUT, OUT_DRI_X, TR_DRI_XMAX
@@ -198,6 +199,12 @@ def run_validation(out: "str | None" = None, quick: bool = False, progress: bool
     t0 = time.perf_counter()
     cases = select(quick=quick)
     names = sorted({n for c in cases for n in c.needs}, key=list(RUNS).index)
+    if "sensitivity" in names:  # before anything runs
+        try:
+            require("pandas", "studies")
+        except MissingExtraError as exc:
+            raise MissingExtraError(f"the sensitivity study of the full report: {exc}; or run "
+                                    "lumbar-fmu validate --quick, which leaves it out") from None
     runs = {}
     for k, n in enumerate(names):
         if progress:

@@ -63,3 +63,18 @@ def test_the_api_selects_cases_and_reuses_runs():
     rows = validate(cases)
     assert rows[0]["model"] == pytest.approx(C.TARGET_FAILURE_PEAK, rel=0.02)
     assert len(CASES) > len(QUICK) and set(QUICK) < {c.name for c in CASES}
+
+
+def test_without_the_studies_extra_the_full_report_says_so_before_running(monkeypatch):
+    from lumbar_fmu.errors import MissingExtraError
+    from lumbar_fmu.studies import validation
+
+    def missing(module, extra):
+        raise MissingExtraError(f"this needs {module}, from the '{extra}' extra")
+
+    ran = []
+    monkeypatch.setattr(validation, "require", missing)
+    monkeypatch.setitem(validation.RUNS, "subfailure", lambda p: ran.append(1))
+    with pytest.raises(MissingExtraError, match="validate --quick, which leaves it out"):
+        validation.run_validation(None, quick=False, progress=False)
+    assert ran == []  # nothing ran before the refusal
