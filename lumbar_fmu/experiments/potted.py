@@ -38,6 +38,7 @@ from ..model.parameter_sets import BodyParameters, JointParameters, MuscleParame
 from ..parameters import constants as C
 from ..parameters.anatomy import CONTRACT_JOINTS
 from ..parameters.subjects import get_subject
+from ..solve.cache import cached_simulation
 from ..solve.equilibrium import static_equilibrium
 from ..solve.inputs import input_table
 from ..solve.simulation import Simulation
@@ -173,13 +174,14 @@ def sacral_displacement(case: str = "subfailure", peak_mm: float | None = None, 
     duration = checks.in_range("duration", duration, *DURATION_RANGE, "s")
     subj = get_subject(subject)
     occ = Occupant(subj.name, "none" if bare else activation, muscles=not bare, iap=not bare)
-    sim = potted_simulation(occ, dt, joints=joints)
+    key = ("potted", subj.name, tuple(occ.targets()), occ.label, occ.muscles, joints, dt)
+    sim = cached_simulation(key, lambda: potted_simulation(occ, dt, joints=joints))
     t, ain = sacral_input(d, duration, sim.dt)
-    rec = np.zeros((t.size - 1, NOUT))
-    status = sim.advance(ain, rec=rec)
+    rec = np.empty((t.size, NOUT))  # row 0: the state at rest
+    rec[0] = sim.static_out
+    status = sim.advance(ain, rec=rec[1:])
     if status:
         raise sim.range_error(status)
-    rec = np.vstack([sim.static_out, rec])
     return ExperimentResult(
         case=case, subject=subj.name, activation=occ.label, peak_displacement=d, time=t,
         displacement=rec[:, OUT_DRIVER_Z], fz=rec[:, OUT_FZ:OUT_FZ + NJ], fx=rec[:, OUT_FX:OUT_FX + NJ],

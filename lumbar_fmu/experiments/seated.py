@@ -27,6 +27,7 @@ from ..model.occupant import DEFAULT_ACTIVATION, Occupant
 from ..parameters import constants as C
 from ..parameters.anatomy import CONTRACT_JOINTS, GROUPS, JOINT_NAMES
 from ..parameters.subjects import get_subject
+from ..solve.cache import cached_simulation
 from ..solve.inputs import input_table
 from ..solve.simulation import Simulation
 from .pulses import Pulse, parse_pulse
@@ -178,22 +179,25 @@ def run(pulse: "str | Pulse" = "faa-25.562-b1", subject: "str | int" = "M50",
     p = parse_pulse(pulse, units)
     subj = get_subject(subject)
     occ = Occupant(subj.name, activation, muscles, iap)
-    model = occ.model("seated", gravity=gravity, accelerometer_input=accelerometer_input, seat=seat,
-                      seat_params=seat_params)
     if duration is None:
         duration = p.duration + C.RUN_TAIL
     duration = checks.in_range("duration", duration, 0.0, C.MAX_DURATION, "s", low_open=True)
-    sim = Simulation(model, dt)
+    # the model and its static equilibrium are built once per occupant, seat and options
+    key = ("seated", subj.name, tuple(occ.targets()), occ.label, bool(muscles), bool(iap), seat,
+           tuple(sorted((seat_params or {}).items())), float(gravity), bool(accelerometer_input), dt)
+    sim = cached_simulation(key, lambda: Simulation(occ.model(
+        "seated", gravity=gravity, accelerometer_input=accelerometer_input, seat=seat, seat_params=seat_params), dt))
+    model = sim.model
     t, ain = input_table(lambda tt: sim.kinematic(p.az(tt)), p.ax, duration, sim.dt)
     checks.accelerations(ain[:, 0], ain[:, 1], f"pulse {p.name}")
     n = t.size - 1
     stride = max(1, int(np.ceil(n / MAX_ROWS)))
-    rec = np.zeros((n // stride, NOUT))
-    status = sim.advance(ain, rec=rec, rec_stride=stride)
+    rows = np.empty((n // stride + 1, NOUT))  # row 0: the state at rest
+    rows[0] = sim.static_out
+    status = sim.advance(ain, rec=rows[1:], rec_stride=stride)
     if status:
         raise sim.range_error(status)
-    rows = np.vstack([sim.static_out, rec])
-    idx = np.concatenate([[0], np.arange(1, rec.shape[0] + 1) * stride])
+    idx = np.concatenate([[0], np.arange(1, rows.shape[0]) * stride])
     return RunResult(subj.name, occ.label, p, sim.dt, t[idx], ain[idx, 0], ain[idx, 1], rows,
                      sim.track.copy(), sim.static_out.copy(), status, model.targets, (muscles, iap),
                      seat=model.seat_kind)

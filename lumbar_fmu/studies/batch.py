@@ -45,6 +45,7 @@ from ..parameters import constants as C
 from ..parameters.anatomy import CONTRACT_JOINTS, JOINT_NAMES
 from ..parameters.study_variables import study_variables
 from ..parameters.subjects import get_subject
+from ..solve.cache import cached_simulation
 from ..solve.inputs import input_table
 from ..solve.simulation import Simulation
 
@@ -62,7 +63,6 @@ _VARIABLES = {v.name for v in study_variables()}
 #: a seated case off them gets its own activation state (``own_state``)
 _POSTURE_NOMINAL = {v.name: v.nominal for v in study_variables()
                     if v.name.startswith("CG") or v.name in ("torsox", "torsoz", "VmassSF", "InertSF")}
-_cache: "OrderedDict[tuple, Simulation]" = OrderedDict()
 _states: "OrderedDict[tuple, object]" = OrderedDict()
 _inputs_cache: "OrderedDict[tuple, tuple]" = OrderedDict()
 
@@ -137,14 +137,13 @@ def _simulation(c: dict, seat_params: dict, variables: dict) -> Simulation:
     boundary = "seated" if c["experiment"] == "seated" else "potted"
     dt = c.get("dt")
     dt = None if dt is None or (isinstance(dt, float) and math.isnan(dt)) else float(dt)
-    key = (boundary, c["subject"], str(c["activation"]), bool(c["muscles"]), bool(c["iap"]), c["seat"],
+    key = ("case", boundary, c["subject"], str(c["activation"]), bool(c["muscles"]), bool(c["iap"]), c["seat"],
            tuple(sorted(seat_params.items())), tuple(sorted(variables.items())), dt,
            bool(c.get("dt_checked", False)))
-    sim = _cache.get(key)
-    if sim is not None:
-        _cache.move_to_end(key)
-        sim.reset()
-        return sim
+    return cached_simulation(key, lambda: _make_simulation(c, seat_params, variables, boundary, dt))
+
+
+def _make_simulation(c: dict, seat_params: dict, variables: dict, boundary: str, dt: float | None) -> Simulation:
     joints, muscles, body = model_parameters(variables)
     subject = get_subject(c["subject"]).name
     activation = own_state(c, subject, variables, joints, muscles, body)
@@ -152,15 +151,10 @@ def _simulation(c: dict, seat_params: dict, variables: dict) -> Simulation:
     # a study's own step (sensitivity.study_step) was checked at the stiffest corner of its ranges
     check_dt = not c.get("dt_checked", False)
     if boundary == "potted":
-        sim = potted_simulation(occ, dt, check_dt, joints=joints, muscle_params=muscles, body=body)
-    else:
-        model = occ.model(boundary, joints=joints, muscle_params=muscles, body=body, seat=c["seat"],
-                          seat_params=seat_params or None)
-        sim = Simulation(model, dt, check_dt=check_dt)
-    _cache[key] = sim
-    if len(_cache) > CACHE_SIZE:
-        _cache.popitem(last=False)
-    return sim
+        return potted_simulation(occ, dt, check_dt, joints=joints, muscle_params=muscles, body=body)
+    model = occ.model(boundary, joints=joints, muscle_params=muscles, body=body, seat=c["seat"],
+                      seat_params=seat_params or None)
+    return Simulation(model, dt, check_dt=check_dt)
 
 
 def own_state(c: dict, subject: str, variables: dict, joints: object, muscles: object, body: object) -> object:
