@@ -159,7 +159,7 @@ def _make_simulation(c: dict, seat_params: dict, variables: dict, boundary: str,
 
 def own_state(c: dict, subject: str, variables: dict, joints: object, muscles: object, body: object) -> object:
     """The activation of a case: a seated case with the musculature whose geometry or mass
-    distribution differs from the nominal (``POSTURE_VARIABLES``) holds its posture with its own
+    distribution differs from the nominal (``_POSTURE_NOMINAL``) holds its posture with its own
     relaxed or tensed state, found by the study's optimisation for its body (``activation.optimise``,
     cached per distinct sample); any other case takes its named state."""
     act = c["activation"]
