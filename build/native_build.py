@@ -14,7 +14,6 @@ from __future__ import annotations
 import datetime
 import hashlib
 import math
-import os
 import subprocess
 import sys
 import tempfile
@@ -95,9 +94,9 @@ def source_hash() -> str:
 def cache_folder() -> Path:
     """Where compiled objects and model data are kept between builds (``LUMBAR_FMU_CACHE``, else
     ``~/.cache/lumbar-fmu``)."""
-    base = os.environ.get("LUMBAR_FMU_CACHE") or (Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-                                                 / "lumbar-fmu")
-    return Path(base) / "native"
+    from lumbar_fmu.solve.disk_cache import cache_root
+
+    return cache_root() / "native"
 
 
 def is_cached(fmu: NativeFmu, key: str, part: str) -> bool:

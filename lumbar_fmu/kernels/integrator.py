@@ -273,7 +273,7 @@ SCRATCH_DT = NQ + NWORK + 4 * NPRONY
 NSCRATCH = SCRATCH_DT + 3
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)
 def advance(y: np.ndarray, track: np.ndarray, acc: np.ndarray, out: np.ndarray, t0: float,
             dt: float, n: int, ain: np.ndarray, mass: np.ndarray, imass: np.ndarray, jg: np.ndarray,
             jl: np.ndarray, ties: np.ndarray, cps: np.ndarray, opt: np.ndarray,
@@ -291,6 +291,8 @@ def advance(y: np.ndarray, track: np.ndarray, acc: np.ndarray, out: np.ndarray, 
     ``mus``, ``tissue``, ``iap``: all None (bare spine) or arrays.
     ``seat``: None (the driver is the seat pan) or a seat's parameters (the driver is the floor and
     the pan is integrated here with the occupant: the monolithic coupled solve).
+    It runs without the GIL, so that a study's worker thread leaves its process's other threads
+    (Dask's event loop) free while it integrates.
     """
     return advance_with(y, track, acc, out, t0, dt, n, ain, mass, imass, jg, jl, ties, cps, opt, strands,
                         mus, tissue, iap, seat, dri_w, dri_z, rec, rec_stride, fresh_scratch())

@@ -61,9 +61,10 @@ def _residual(x: np.ndarray, q0: np.ndarray, solve: np.ndarray, n_h: int, free_v
 
 
 #: scratch floats of ``residual_and_jacobian_into`` beyond its matrices, for ``n`` unknowns and
-#: ``m`` residuals: rp, rm (m), x (n), q, v, acc (NQ), out (NOUT), driver (4), cache (NMC), work
+#: ``m`` residuals: rp, rm (m), x (n), q, v, acc (NQ), out (NOUT), driver (4), cache (NMC), work,
+#: then n more for the Newton iteration's pivots (``newton.newton_into``)
 def jacobian_scratch(n: int, m: int) -> int:
-    return 2 * m + n + 3 * NQ + NOUT + 4 + NMC + NWORK
+    return 2 * m + n + 3 * NQ + NOUT + 4 + NMC + NWORK + n
 
 
 @njit(cache=True)
@@ -131,6 +132,25 @@ def residual_and_jacobian_into(x: np.ndarray, h: np.ndarray, q0: np.ndarray, sol
         xw[c] = x[c]
         for i in range(m):
             jac[i, c] = (rp[i] - rm[i]) / (2.0 * h[c])
+
+
+@njit(cache=True)
+def residual_into(x: np.ndarray, q0: np.ndarray, solve: np.ndarray, n_h: int, free_vref: bool,
+                  p_target: float, vref0: float, v_scale: float, xs: np.ndarray, seat_state: np.ndarray,
+                  free: np.ndarray, mass: np.ndarray, imass: np.ndarray, jg: np.ndarray, jl: np.ndarray,
+                  ties: np.ndarray, cps: np.ndarray, opt: np.ndarray, strands: np.ndarray | None,
+                  mus: np.ndarray | None, tissue: np.ndarray | None, iap: np.ndarray,
+                  seat: np.ndarray | None, f: np.ndarray, jl_w: np.ndarray, iap_w: np.ndarray,
+                  scratch: np.ndarray) -> None:
+    """The residual alone at the positions ``x`` into ``f`` (one force evaluation), with the work
+    arrays of ``residual_and_jacobian_into``."""
+    k = 2 * f.size + x.size
+    _residual(x, q0, solve, n_h, free_vref, False, p_target, vref0, v_scale, xs, seat_state, free,
+              mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, f,
+              scratch[k:k + NQ], scratch[k + NQ:k + 2 * NQ], jl_w, iap_w, scratch[k + 2 * NQ:k + 3 * NQ],
+              scratch[k + 3 * NQ:k + 3 * NQ + NOUT], scratch[k + 3 * NQ + NOUT:k + 3 * NQ + NOUT + 4],
+              scratch[k + 3 * NQ + NOUT + 4:k + 3 * NQ + NOUT + 4 + NMC],
+              scratch[k + 3 * NQ + NOUT + 4 + NMC:k + 3 * NQ + NOUT + 4 + NMC + NWORK])
 
 
 def kernel_arrays(model: Model) -> tuple:

@@ -65,6 +65,8 @@ _POSTURE_NOMINAL = {v.name: v.nominal for v in study_variables()
                     if v.name.startswith("CG") or v.name in ("torsox", "torsoz", "VmassSF", "InertSF")}
 _states: "OrderedDict[tuple, object]" = OrderedDict()
 _inputs_cache: "OrderedDict[tuple, tuple]" = OrderedDict()
+#: the inputs of the cases found runnable (``check_case``), oldest out
+_checked: "OrderedDict[tuple, None]" = OrderedDict()
 
 
 def _split(case: dict) -> tuple[dict, dict, dict]:
@@ -89,9 +91,26 @@ def _pulse_spec(c: dict) -> str:
 
 def check_case(case: dict) -> None:
     """Raise an error naming what makes ``case`` unrunnable (before anything runs): the experiment,
-    subject, activation, pulse and its placeholders, numbers, duration, step, seat and parameters."""
+    subject, activation, pulse and its placeholders, numbers, duration, step, seat and parameters.
+    A case whose inputs (all but its ``case`` number) were found runnable before is not checked
+    again: a sweep's cases repeat a few distinct inputs."""
     if not isinstance(case, dict):
         raise CaseError(f"a case is a table of inputs, got {case!r}")
+    try:
+        key = tuple(sorted((k, v) for k, v in case.items() if k != "case"))
+        known = key in _checked
+    except TypeError:  # an unhashable input: checked every time (and refused below if it is bad)
+        key, known = None, False
+    if known:
+        return
+    _check(case)
+    if key is not None:
+        _checked[key] = None
+        if len(_checked) > 64 * CACHE_SIZE:
+            _checked.popitem(last=False)
+
+
+def _check(case: dict) -> None:
     try:
         c, seat_params, variables = _split(case)
     except (TypeError, ValueError) as exc:

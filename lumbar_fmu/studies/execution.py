@@ -132,10 +132,12 @@ def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None =
     t0 = time.perf_counter()
     t_ready = t0
     workers_used = 1
+    fresh: dict = {}  # the chunks run now, kept so that only the resumed parts are read back
     try:
         if scheduler == "serial":
             for i, cs in chunks.items():
-                _write_part(run_cases(cs), parts / f"part-{i:05d}.parquet")
+                fresh[i] = run_cases(cs)
+                _write_part(fresh[i], parts / f"part-{i:05d}.parquet")
                 bar.update(len(cs))
         elif chunks:
             distributed = require("distributed", "studies")
@@ -145,8 +147,11 @@ def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None =
             cluster = None
             if scheduler is None:
                 n = workers or os.cpu_count() or 1
-                cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                       dashboard_address=None, silence_logs=40)
+                # no dashboard, so no use for the workers' statistical profiler, which takes the GIL
+                # from the computing thread every 10 ms
+                with require("dask", "studies").config.set({"distributed.worker.profile.enabled": False}):
+                    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                           dashboard_address=None, silence_logs=40)
                 client = Client(cluster)
             else:
                 try:
@@ -161,7 +166,8 @@ def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None =
                                          pure=False): i for i, cs in chunks.items()}
                 for fut in as_completed(futures):
                     i = futures[fut]
-                    _write_part(fut.result(), parts / f"part-{i:05d}.parquet")
+                    fresh[i] = fut.result()
+                    _write_part(fresh[i], parts / f"part-{i:05d}.parquet")
                     bar.update(len(chunks[i]))
             finally:
                 client.close()
@@ -170,8 +176,9 @@ def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None =
     finally:
         bar.close()
     wall = time.perf_counter() - t0
-    files = [parts / f"part-{i:05d}.parquet" for i in range((len(cases) + chunk - 1) // chunk)]
-    df = pd.concat([pd.read_parquet(f) for f in files], ignore_index=True) if files else pd.DataFrame()
+    n_chunks = (len(cases) + chunk - 1) // chunk
+    tables = [fresh[i] if i in fresh else pd.read_parquet(parts / f"part-{i:05d}.parquet") for i in range(n_chunks)]
+    df = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()
     if len(df):
         df = df.sort_values("case", kind="stable").reset_index(drop=True)
     if len(df) != len(cases) or (len(df) and df["case"].duplicated().any()):
