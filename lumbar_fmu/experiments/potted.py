@@ -38,6 +38,7 @@ from ..model.parameter_sets import BodyParameters, JointParameters, MuscleParame
 from ..parameters import constants as C
 from ..parameters.anatomy import CONTRACT_JOINTS
 from ..parameters.subjects import get_subject
+from ..solve import disk_cache
 from ..solve.cache import cached_simulation
 from ..solve.equilibrium import static_equilibrium
 from ..solve.inputs import input_table
@@ -70,14 +71,19 @@ def sacral_input(peak: float, duration: float, dt: float) -> tuple[np.ndarray, n
 def potted_simulation(occ: Occupant, dt: float | None = None, check_dt: bool = True, *,
                       joints: JointParameters = JointParameters(),
                       muscle_params: MuscleParameters = MuscleParameters(),
-                      body: BodyParameters = BodyParameters()) -> Simulation:
+                      body: BodyParameters = BodyParameters(), disk: bool = False) -> Simulation:
     """The potted experiment's simulation of ``occ`` at rest (see the module docstring): the bare
-    spine as calibrated, or the full model from its gravity preload."""
+    spine as calibrated, or the full model from its gravity preload. ``disk``: the equilibria are
+    looked up on disk first, and kept there (``solve.disk_cache``)."""
     if not occ.muscles and not occ.iap:
-        return Simulation(occ.model("potted", joints=joints, body=body), dt, check_dt)
+        return Simulation(occ.model("potted", joints=joints, body=body), dt, check_dt, disk=disk)
     standing = occ.model("standing", joints=joints, muscle_params=muscle_params, body=body)
-    q, standing = static_equilibrium(standing)
-    return Simulation(sacral_drive(standing, q), dt, check_dt, start=q)
+    if disk:
+        q, standing = disk_cache.remembered("standing", (disk_cache.model_digest(standing),),
+                                            lambda: static_equilibrium(standing))
+    else:
+        q, standing = static_equilibrium(standing)
+    return Simulation(sacral_drive(standing, q), dt, check_dt, start=q, disk=disk)
 
 
 @dataclass
@@ -175,7 +181,7 @@ def sacral_displacement(case: str = "subfailure", peak_mm: float | None = None, 
     subj = get_subject(subject)
     occ = Occupant(subj.name, "none" if bare else activation, muscles=not bare, iap=not bare)
     key = ("potted", subj.name, tuple(occ.targets()), occ.label, occ.muscles, joints, dt)
-    sim = cached_simulation(key, lambda: potted_simulation(occ, dt, joints=joints))
+    sim = cached_simulation(key, lambda: potted_simulation(occ, dt, joints=joints, disk=True))
     t, ain = sacral_input(d, duration, sim.dt)
     rec = np.empty((t.size, NOUT))  # row 0: the state at rest
     rec[0] = sim.static_out

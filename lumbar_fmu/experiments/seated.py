@@ -186,7 +186,8 @@ def run(pulse: "str | Pulse" = "faa-25.562-b1", subject: "str | int" = "M50",
     key = ("seated", subj.name, tuple(occ.targets()), occ.label, bool(muscles), bool(iap), seat,
            tuple(sorted((seat_params or {}).items())), float(gravity), bool(accelerometer_input), dt)
     sim = cached_simulation(key, lambda: Simulation(occ.model(
-        "seated", gravity=gravity, accelerometer_input=accelerometer_input, seat=seat, seat_params=seat_params), dt))
+        "seated", gravity=gravity, accelerometer_input=accelerometer_input, seat=seat, seat_params=seat_params), dt,
+        disk=True))
     model = sim.model
     t, ain = input_table(lambda tt: sim.kinematic(p.az(tt)), p.ax, duration, sim.dt)
     checks.accelerations(ain[:, 0], ain[:, 1], f"pulse {p.name}")

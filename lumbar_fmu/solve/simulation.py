@@ -23,6 +23,7 @@ from ..errors import ModelRangeError
 from ..model.assembly import Model
 from ..parameters.anatomy import JOINT_NAMES
 from ..parameters import constants as C
+from . import disk_cache
 from .equilibrium import static_equilibrium
 from .timestep import check_step, default_step
 
@@ -101,20 +102,27 @@ class Simulation:
     ``advance`` takes any whole number of steps with an input table, ``advance_hold`` takes one host
     communication step with the input held constant. ``start``: positions at (or next to) the
     static equilibrium of ``model``, whose IAP baseline it already carries (a preloaded state, e.g.
-    the potted full model's): the equilibrium is solved from there, the baseline kept.
+    the potted full model's): the equilibrium is solved from there, the baseline kept. ``disk``:
+    the equilibrium and the step are looked up on disk first, and kept there (``disk_cache``).
     """
 
     def __init__(self, model: Model, dt: float | None = None, check_dt: bool = True,
-                 start: np.ndarray | None = None):
-        if start is None:
-            self.q_static, self.model = static_equilibrium(model)
+                 start: np.ndarray | None = None, disk: bool = False):
+        def solve() -> tuple[np.ndarray, Model, float]:
+            if start is None:
+                q, solved = static_equilibrium(model)
+            else:
+                q, solved = static_equilibrium(model, baseline=False, q_start=start)
+            if dt is None:
+                return q, solved, default_step(solved, q)
+            return q, solved, (check_step(solved, q, dt) if check_dt else dt)
+
+        if disk:
+            key = (disk_cache.model_digest(model), dt, check_dt, None if start is None else start.tobytes())
+            self.q_static, self.model, step = disk_cache.remembered("simulation", key, solve)
         else:
-            self.q_static, self.model = static_equilibrium(model, baseline=False, q_start=start)
-        if dt is None:
-            dt = default_step(self.model, self.q_static)
-        elif check_dt:
-            dt = check_step(self.model, self.q_static, dt)
-        self.dt = float(dt)
+            self.q_static, self.model, step = solve()
+        self.dt = float(step)
         self.accelerometer_input = bool(model.opt[OPT_ACCEL_INPUT])
         self.gravity = float(model.opt[OPT_G])
         self._hold = np.zeros((1, 2))

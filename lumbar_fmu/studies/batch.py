@@ -45,6 +45,7 @@ from ..parameters import constants as C
 from ..parameters.anatomy import CONTRACT_JOINTS, JOINT_NAMES
 from ..parameters.study_variables import study_variables
 from ..parameters.subjects import get_subject
+from ..solve import disk_cache
 from ..solve.cache import cached_simulation
 from ..solve.inputs import input_table
 from ..solve.simulation import Simulation
@@ -169,18 +170,21 @@ def _make_simulation(c: dict, seat_params: dict, variables: dict, boundary: str,
     occ = Occupant(subject, activation, bool(c["muscles"]), bool(c["iap"]))
     # a study's own step (sensitivity.study_step) was checked at the stiffest corner of its ranges
     check_dt = not c.get("dt_checked", False)
+    # a sampled case (study variables) is a model of its own: not worth a file
+    disk = not variables
     if boundary == "potted":
-        return potted_simulation(occ, dt, check_dt, joints=joints, muscle_params=muscles, body=body)
+        return potted_simulation(occ, dt, check_dt, joints=joints, muscle_params=muscles, body=body, disk=disk)
     model = occ.model(boundary, joints=joints, muscle_params=muscles, body=body, seat=c["seat"],
                       seat_params=seat_params or None)
-    return Simulation(model, dt, check_dt=check_dt)
+    return Simulation(model, dt, check_dt=check_dt, disk=disk)
 
 
 def own_state(c: dict, subject: str, variables: dict, joints: object, muscles: object, body: object) -> object:
     """The activation of a case: a seated case with the musculature whose geometry or mass
     distribution differs from the nominal (``_POSTURE_NOMINAL``) holds its posture with its own
     relaxed or tensed state, found by the study's optimisation for its body (``activation.optimise``,
-    cached per distinct sample); any other case takes its named state."""
+    kept per distinct sample in memory and on disk, ``solve.disk_cache``); any other case takes its
+    named state."""
     act = c["activation"]
     if (c["experiment"] != "seated" or not c["muscles"] or act not in ("relaxed", "tensed")
             or all(variables.get(k, v) == v for k, v in _POSTURE_NOMINAL.items())):
@@ -189,9 +193,12 @@ def own_state(c: dict, subject: str, variables: dict, joints: object, muscles: o
     if key not in _states:
         from ..experiments.activation import optimise
 
-        r = optimise(subject, act, muscles, body=body, joints=joints)
-        # a state that does not hold the standing posture is no better than the named one
-        _states[key] = [float(a) for a in r.activations] if r.check.ok else act
+        def solve() -> object:
+            r = optimise(subject, act, muscles, body=body, joints=joints)
+            # a state that does not hold the standing posture is no better than the named one
+            return [float(a) for a in r.activations] if r.check.ok else act
+
+        _states[key] = disk_cache.remembered("activation-state", (key, repr((muscles, body, joints))), solve)
         if len(_states) > CACHE_SIZE:
             _states.popitem(last=False)
     return _states[key]

@@ -44,3 +44,36 @@ def test_each_thread_has_its_own_simulation():
         t.join()
     assert len(out) == 2 and all(np.array_equal(r.rec, ref.rec) for r in out)
     assert len(cache._cache) == 3  # one per thread
+
+
+def test_the_integrator_leaves_other_threads_running():
+    # ``advance`` runs without the GIL: a study's worker thread does not stop its process's other
+    # threads (Dask's event loop) while it integrates. The main thread's longest pause while a
+    # 0.4 s integration runs: with the GIL held it would be the whole integration
+    import time
+
+    from lumbar_fmu.model.occupant import Occupant
+    from lumbar_fmu.solve.simulation import Simulation
+
+    sim = Simulation(Occupant("M50", "relaxed").model("seated"))
+    ain = np.zeros((1, 2))
+    sim.advance(ain, n_steps=10)
+    go, done = threading.Event(), threading.Event()
+    span = []
+
+    def integrate():
+        go.wait()  # once this thread is watched
+        t = time.perf_counter()
+        sim.advance(ain, n_steps=400_000)
+        span.append(time.perf_counter() - t)
+        done.set()
+
+    worker = threading.Thread(target=integrate)
+    worker.start()
+    last, gap = time.perf_counter(), 0.0
+    go.set()
+    while not done.is_set():
+        now = time.perf_counter()
+        gap, last = max(gap, now - last), now
+    worker.join()
+    assert span[0] > 0.2 and gap < 0.25 * span[0], (gap, span)

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from lumbar_fmu.errors import InputError, ModelRangeError
+from lumbar_fmu.errors import CaseError, InputError, ModelRangeError
 from lumbar_fmu.experiments.seated import run
-from lumbar_fmu.studies.batch import run_case, run_cases
+from lumbar_fmu.studies.batch import check_case, check_cases, run_case, run_cases
 
 
 # -- the batch runner ------------------------------------------------------------------------------
@@ -72,3 +72,17 @@ def test_a_seated_sample_with_its_own_body_holds_its_posture_with_its_own_state(
     assert abs(shifted["T12L1.Fz_peak"] / nominal["T12L1.Fz_peak"] - 1.0) > 1e-3
     # potted cases keep their named state (the study's sensitivity experiment)
     assert run_case({"experiment": "subfailure", "torsox": -0.03})["own_state"] is False
+
+
+def test_a_repeated_input_is_checked_once_and_a_bad_one_is_still_refused():
+    from lumbar_fmu.studies import batch
+
+    batch._checked.clear()
+    good = {"experiment": "seated", "pulse": "halfsine:{g}g:50ms", "g": 8, "duration": 0.05}
+    check_cases([dict(good, case=k) for k in range(50)])
+    assert len(batch._checked) == 1
+    with pytest.raises(CaseError, match="duration"):
+        check_case(dict(good, duration=-1.0))
+    with pytest.raises(CaseError, match="duration"):
+        check_case(dict(good, duration=-1.0))  # never remembered as runnable
+    assert len(batch._checked) == 1
