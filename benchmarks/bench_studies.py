@@ -1,6 +1,6 @@
 """Study benchmark: full-model cases per minute on this machine, serially and through Dask.
 
-Run: python benchmarks/bench_studies.py [--cases N] [--serial-cases M] [--workers W]
+Run: python benchmarks/bench_studies.py [--cases N] [--serial-cases M] [--workers W] [--json]
 A case is the seated M50/F50/F85 occupant with muscles and IAP for 200 ms of a half-sine (issue 6's
 "200 ms each, full model"). Two kinds of study:
 
@@ -13,12 +13,15 @@ A case is the seated M50/F50/F85 occupant with muscles and IAP for 200 ms of a h
 
 Prints cases per minute serially (one process) and through a Dask LocalCluster (one single-threaded
 worker per core, chunks of 100 cases, results to Parquet), wall times including the cluster's
-start, and the Dask overhead per core: 1 - (Dask rate / workers) / serial rate. Target (issue 6):
-at least 20,000 sweep cases per minute through Dask on 2 cores, overhead under 20 %.
+start, the rate after the cluster's start (``execute``'s ``cases_per_min_after_startup``), and
+the Dask overhead per core: 1 - (Dask rate / workers) / serial rate. Targets (issue 14): 40,000
+sweep and 30,000 sensitivity cases per minute through Dask on 2 cores, overhead under 10 %.
+``--json``: the figures as one JSON object (what ``before_after.py`` compares).
 """
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import shutil
 import tempfile
@@ -55,22 +58,33 @@ def main() -> None:
     ap.add_argument("--cases", type=int, default=20000, help="cases through Dask (default 20000)")
     ap.add_argument("--serial-cases", type=int, default=3000, help="cases run serially (default 3000)")
     ap.add_argument("--workers", type=int, default=os.cpu_count())
+    ap.add_argument("--json", action="store_true", help="print the figures as JSON")
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="bench_studies_")
-    print(f"{os.cpu_count()} cores; Dask LocalCluster with {a.workers} worker processes")
-    print(f"{'study':>18}  {'mode':>6}  {'cases':>6}  {'wall (s)':>8}  {'cases/min':>9}  {'per core':>8}")
+    say = (lambda *x: None) if a.json else print
+    figures = {}
+    say(f"{os.cpu_count()} cores; Dask LocalCluster with {a.workers} worker processes")
+    say(f"{'study':>18}  {'mode':>6}  {'cases':>6}  {'wall (s)':>8}  {'cases/min':>9}  {'per core':>8}")
     for label, make in (("population sweep", sweep_cases), ("sensitivity study", sensitivity_cases)):
         measure(make(50), "serial", 1, tmp)  # warm: Numba cache loaded, models cached
         s_rate, s_wall, s_info = measure(make(a.serial_cases), "serial", 1, tmp)
-        print(f"{label:>18}  {'serial':>6}  {a.serial_cases:>6}  {s_wall:8.1f}  {s_rate:9.0f}  {s_rate:8.0f}   "
-              f"{s_info['failed']} cases failed")
+        say(f"{label:>18}  {'serial':>6}  {a.serial_cases:>6}  {s_wall:8.1f}  {s_rate:9.0f}  {s_rate:8.0f}   "
+            f"{s_info['failed']} cases failed")
         n = a.cases if label == "population sweep" else max(a.cases // 4, 200)
         d_rate, d_wall, info = measure(make(n), None, a.workers, tmp)
         per_core = d_rate / info["workers"]
-        print(f"{label:>18}  {'dask':>6}  {n:>6}  {d_wall:8.1f}  {d_rate:9.0f}  {per_core:8.0f}   "
-              f"Dask overhead per core {100 * (1 - per_core / s_rate):.0f} % (cluster start included); "
-              f"{info['failed']} cases failed")
+        steady = info["cases_per_min_after_startup"]
+        overhead = 100 * (1 - per_core / s_rate)
+        say(f"{label:>18}  {'dask':>6}  {n:>6}  {d_wall:8.1f}  {d_rate:9.0f}  {per_core:8.0f}   "
+            f"Dask overhead per core {overhead:.0f} % (cluster start included; "
+            f"{steady:.0f} cases/min after it, {100 * (1 - steady / info['workers'] / s_rate):.0f} %); "
+            f"{info['failed']} cases failed")
+        figures.update({f"{label} serial, cases/min": s_rate, f"{label} dask, cases/min": d_rate,
+                        f"{label} dask after start, cases/min": steady,
+                        f"{label} dask overhead per core, %": overhead})
     shutil.rmtree(tmp, ignore_errors=True)
+    if a.json:
+        print(json.dumps(figures))
 
 
 if __name__ == "__main__":

@@ -3,13 +3,14 @@ groups and PCSA in ``data/muscle_groups.csv``), the Hill parameters, and the gro
 from __future__ import annotations
 
 import math
+from functools import cache
 
 import numpy as np
 
 from ..kernels.layout import (
     MP_DAMP, MP_E0, MP_FVML, MP_FVSH, MP_INV_FVSH, MP_INV_PE, MP_INV_SK, MP_KPE, MP_KPE_E0, MP_SK,
-    MP_TAU_ACT, MP_TAU_DEACT, MP_U, NG, NMP, NST, ST_BI, ST_BO, ST_F0, ST_GROUP, ST_IX, ST_IZ,
-    ST_OX, ST_OZ,
+    MP_TAU_ACT, MP_TAU_DEACT, MP_U, NG, NMP, NST, ST_ABD, ST_BI, ST_BO, ST_DY2, ST_EXTRA, ST_F0, ST_GROUP,
+    ST_INV_L0, ST_INV_VMAX, ST_IX, ST_IZ, ST_OX, ST_OZ,
 )
 from ..parameters import constants as C
 from ..parameters.anatomy import BODY_NAMES, GROUPS
@@ -41,6 +42,31 @@ def muscle_parameters(target: np.ndarray, sk: float = C.FL_SHAPE_SK, fvml: float
     return mus
 
 
+@cache
+def _strand_columns() -> dict[str, np.ndarray]:
+    """The strand table as columns (read and parsed once per process): bodies and groups as
+    indices, every number as floats, each strand's share of its group's PCSA, its scaling rule and
+    whether it is abdominal."""
+    groups = group_table()
+    rows = read_table("muscle_strands")
+    wsum: dict[str, float] = {}
+    for r in rows:  # the group's PCSA is split by the weights, normalised against rounding
+        wsum[r["group"]] = wsum.get(r["group"], 0.0) + float(r["weight"])
+    col = {k: np.array([float(r[k]) for r in rows]) for k in ("ox", "oz", "ix", "iz", "oy", "iy", "extra_length")}
+    col["bo"] = np.array([BODY_NAMES.index(r["origin_body"]) for r in rows])
+    col["bi"] = np.array([BODY_NAMES.index(r["insertion_body"]) for r in rows])
+    col["group"] = np.array([GROUPS.index(r["group"]) for r in rows], dtype=float)
+    col["pcsa"] = np.array([float(groups[r["group"]]["pcsa_cm2"]) * 1e-4 * float(r["weight"]) / wsum[r["group"]]
+                            for r in rows])
+    col["rectus"] = np.array([groups[r["group"]]["scaling"] == "rectus" for r in rows])
+    if not all(groups[r["group"]]["scaling"] in ("erector", "rectus") for r in rows):
+        raise KeyError("muscle_groups.csv: a group's scaling is neither 'erector' nor 'rectus'")
+    col["abdominal"] = np.array([int(groups[r["group"]]["abdominal"]) for r in rows], dtype=float)
+    for v in col.values():
+        v.flags.writeable = False
+    return col
+
+
 def strand_array(subject: "str | int", body_cg: np.ndarray, scale: float, pcsa_sf: float = C.PCSA_SF,
                  isostress_sf: float = C.ISOSTRESS_SF, edotmax: float = C.EDOTMAX,
                  disp_sf: tuple = (1.0, 1.0, 1.0)) -> np.ndarray:
@@ -50,35 +76,30 @@ def strand_array(subject: "str | int", body_cg: np.ndarray, scale: float, pcsa_s
     ischium breadth ratio (brief section 6); ``disp_sf`` scales the attachment offsets (x, y, z) of
     the sensitivity study (dispSFx/y/z).
     """
-    groups = group_table()
-    rows = read_table("muscle_strands")
-    wsum: dict[str, float] = {}
-    for r in rows:  # the group's PCSA is split by the weights, normalised against rounding
-        wsum[r["group"]] = wsum.get(r["group"], 0.0) + float(r["weight"])
-    out = np.zeros((len(rows), NST))
-    sigma = C.SIGMA_MAX * isostress_sf
-    for k, r in enumerate(rows):
-        g = groups[r["group"]]
-        ratio = {"erector": subject.pcsa_erector, "rectus": subject.pcsa_rectus}[g["scaling"]]
-        pcsa = float(g["pcsa_cm2"]) * 1e-4 * ratio * pcsa_sf * float(r["weight"]) / wsum[r["group"]]
-        bo, bi = BODY_NAMES.index(r["origin_body"]), BODY_NAMES.index(r["insertion_body"])
-        o = np.array([float(r["ox"]), float(r["oz"])]) * scale
-        i = np.array([float(r["ix"]), float(r["iz"])]) * scale
-        yo, yi = float(r["oy"]) * scale, float(r["iy"]) * scale
-        if r["origin_body"] == "Sacrum":
-            yo *= subject.ischium_breadth
-        if r["insertion_body"] == "Sacrum":
-            yi *= subject.ischium_breadth
-        # offsets from each body's CG, scaled per axis for the sensitivity study
-        ro = (o - body_cg[bo]) * np.array([disp_sf[0], disp_sf[2]])
-        ri = (i - body_cg[bi]) * np.array([disp_sf[0], disp_sf[2]])
-        dy = (yi - yo) * disp_sf[1]
-        extra = float(r["extra_length"]) * scale
-        l3 = math.sqrt(float(np.sum((body_cg[bi] + ri - body_cg[bo] - ro) ** 2)) + dy * dy)
-        l0 = l3 + extra
-        vmax = edotmax * C.EDOTMAX_LENGTH_SCALE * l0
-        out[k] = (bo, ro[0], ro[1], bi, ri[0], ri[1], dy * dy, extra, 2.0 * pcsa * sigma, 1.0 / l0,
-                  1.0 / vmax, GROUPS.index(r["group"]), int(g["abdominal"]))
+    c = _strand_columns()
+    bo, bi = c["bo"], c["bi"]
+    ratio = np.where(c["rectus"], subject.pcsa_rectus, subject.pcsa_erector)
+    pcsa = c["pcsa"] * ratio * pcsa_sf
+    sacrum = BODY_NAMES.index("Sacrum")
+    yo = c["oy"] * scale * np.where(bo == sacrum, subject.ischium_breadth, 1.0)
+    yi = c["iy"] * scale * np.where(bi == sacrum, subject.ischium_breadth, 1.0)
+    # offsets from each body's CG, scaled per axis for the sensitivity study
+    rox = (c["ox"] * scale - body_cg[bo, 0]) * disp_sf[0]
+    roz = (c["oz"] * scale - body_cg[bo, 1]) * disp_sf[2]
+    rix = (c["ix"] * scale - body_cg[bi, 0]) * disp_sf[0]
+    riz = (c["iz"] * scale - body_cg[bi, 1]) * disp_sf[2]
+    dy = (yi - yo) * disp_sf[1]
+    extra = c["extra_length"] * scale
+    dx = body_cg[bi, 0] + rix - body_cg[bo, 0] - rox
+    dz = body_cg[bi, 1] + riz - body_cg[bo, 1] - roz
+    l0 = np.sqrt((dx * dx + dz * dz) + dy * dy) + extra
+    vmax = edotmax * C.EDOTMAX_LENGTH_SCALE * l0
+    out = np.zeros((bo.size, NST))
+    for j, v in ((ST_BO, bo), (ST_OX, rox), (ST_OZ, roz), (ST_BI, bi), (ST_IX, rix), (ST_IZ, riz),
+                 (ST_DY2, dy * dy), (ST_EXTRA, extra), (ST_F0, 2.0 * pcsa * (C.SIGMA_MAX * isostress_sf)),
+                 (ST_INV_L0, 1.0 / l0), (ST_INV_VMAX, 1.0 / vmax), (ST_GROUP, c["group"]),
+                 (ST_ABD, c["abdominal"])):
+        out[:, j] = v
     return out
 
 

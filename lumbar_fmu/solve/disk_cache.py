@@ -54,12 +54,12 @@ def enabled() -> bool:
 def source_state() -> str:
     """A hash of the package version and of the name, size and modification time of every source
     and data file the results come from."""
-    import lumbar_fmu
     import seats
 
+    package = Path(__file__).resolve().parents[1]
     h = hashlib.sha256(__version__.encode())
-    roots = [Path(lumbar_fmu.__file__).parent, Path(seats.__file__).parent]
-    shared = Path(lumbar_fmu.__file__).resolve().parents[1].parent / "shared" / "data"
+    roots = [package, Path(seats.__file__).parent]
+    shared = package.parents[1] / "shared" / "data"
     if shared.is_dir():
         roots.append(shared)
     for root in roots:
