@@ -42,8 +42,10 @@ def static_equilibrium(model: Model, hold_posture: bool | None = None, tol: floa
     rest angles instead (see the module docstring). With the intra-abdominal pressure on, the
     baseline is equilibrated first: with no active muscle, the reference volume V_ref is solved so
     that the pressure at rest equals the baseline (933 Pa), and the model returned carries that V_ref
-    for every activation (``baseline=False`` skips that step for a model that carries it already).
-    A body that has no rest without active muscle takes the baseline at its own activation.
+    for every activation (``baseline=False`` skips that step for a model that carries it already),
+    and the equilibrium at the model's activation is then solved from the baseline's posture (a
+    few Newton steps away, where the reference posture is tens of step limits away). A body that
+    has no rest without active muscle takes the baseline at its own activation.
     ``q_start``: a starting guess (default: the reference posture). Raises ``EquilibriumError`` when
     the residual does not fall below ``tol`` (N) or when the tangent stiffness at the solution is
     not stable.
@@ -61,15 +63,16 @@ def static_equilibrium(model: Model, hold_posture: bool | None = None, tol: floa
         q_start[1::3] += (s0 - sink) * model.free[1::3]
     if baseline and model.iap[IP_ON] != 0.0:
         try:
-            _, base = _solve(model.with_targets(np.zeros(NG)), hold_posture, tol, max_iter, free_vref=True,
-                             q_start=q_start)
+            qb, base = _solve(model.with_targets(np.zeros(NG)), hold_posture, tol, max_iter, free_vref=True,
+                              q_start=q_start)
         except EquilibriumError:
             # a body that cannot rest without active muscle (a torso CG far behind its nominal
             # place): the baseline is equilibrated at rest at the model's own activation instead
-            _, base = _solve(model, hold_posture, tol, max_iter, free_vref=True, q_start=q_start)
+            qb, base = _solve(model, hold_posture, tol, max_iter, free_vref=True, q_start=q_start)
         iap = model.iap.copy()
         iap[IP_VREF] = base.iap[IP_VREF]
         model = dataclasses.replace(model, iap=iap)
+        q_start = qb
     return _solve(model, hold_posture, tol, max_iter, free_vref=False, q_start=q_start)
 
 
