@@ -45,7 +45,8 @@ def fingerprint(cases: list[dict]) -> str:
     return hashlib.sha256(blob).hexdigest()
 
 
-def _prepare(cases: list[dict], out_dir: Path, chunk: int, meta: dict) -> list[int]:
+def _prepare(cases: list[dict], out_dir: Path, chunk: int, meta: dict) -> tuple[list[int], str]:
+    """The chunks still to run, and the study's fingerprint."""
     parts = out_dir / "parts"
     parts.mkdir(parents=True, exist_ok=True)
     manifest = out_dir / "manifest.json"
@@ -72,7 +73,7 @@ def _prepare(cases: list[dict], out_dir: Path, chunk: int, meta: dict) -> list[i
             path.unlink()
         if not path.is_file():
             pending.append(i)
-    return pending
+    return pending, fp
 
 
 def _rows(path: Path) -> int | None:
@@ -103,9 +104,17 @@ def _write_part(df: object, path: Path) -> None:
     os.replace(tmp, path)
 
 
-def _chunk_task(cases: list[dict]):
+class _Chunk:
+    """A chunk's cases as one opaque argument: Dask would otherwise walk every value of every case
+    looking for futures (0.5 s of the main process's time per 4,000 sensitivity cases)."""
+
+    def __init__(self, cases: list[dict]):
+        self.cases = cases
+
+
+def _chunk_task(chunk: _Chunk):
     """What a worker runs: one chunk of cases (module-level so that Dask can pickle it)."""
-    return run_cases(cases)
+    return run_cases(chunk.cases)
 
 
 def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None = None, workers: int | None = None,
@@ -123,7 +132,7 @@ def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None =
     out_dir = Path(out_dir)
     for k, c in enumerate(cases):
         c.setdefault("case", k)
-    pending = _prepare(cases, out_dir, chunk, meta or {})
+    pending, study = _prepare(cases, out_dir, chunk, meta or {})
     parts = out_dir / "parts"
     chunks = {i: cases[i * chunk:(i + 1) * chunk] for i in pending}
     n_pending = sum(len(c) for c in chunks.values())
@@ -162,8 +171,8 @@ def execute(cases: list[dict], out_dir: "str | Path", *, scheduler: str | None =
                 client.wait_for_workers(1, timeout=120)
                 workers_used = len(client.scheduler_info()["workers"])
                 t_ready = time.perf_counter()
-                futures = {client.submit(_chunk_task, cs, key=f"lumbar-chunk-{i}-{fingerprint(cs)[:12]}",
-                                         pure=False): i for i, cs in chunks.items()}
+                futures = {client.submit(_chunk_task, _Chunk(cs), key=f"lumbar-chunk-{i}-{study[:12]}", pure=False): i
+                           for i, cs in chunks.items()}
                 for fut in as_completed(futures):
                     i = futures[fut]
                     fresh[i] = fut.result()
