@@ -77,17 +77,6 @@ def lu_apply(a: np.ndarray, piv: np.ndarray, b: np.ndarray) -> None:
         b[k] = s / a[k, k]
 
 
-@njit(cache=True)
-def lu_solve(a: np.ndarray, b: np.ndarray) -> bool:
-    """Solve a x = b in place (``a`` is overwritten by its LU factors, ``b`` by x); False when
-    ``a`` is singular or not finite."""
-    piv = np.empty(b.size)
-    if not lu_factor(a, piv):
-        return False
-    lu_apply(a, piv, b)
-    return True
-
-
 @njit(cache=True, nogil=True)
 def newton_into(x: np.ndarray, lim: np.ndarray, tol: float, max_iter: int, h: np.ndarray,
                 q0: np.ndarray, solve: np.ndarray, n_h: int, free_vref: bool, p_target: float,

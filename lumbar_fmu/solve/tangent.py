@@ -67,6 +67,17 @@ def jacobian_scratch(n: int, m: int) -> int:
     return 2 * m + n + 3 * NQ + NOUT + 4 + NMC + NWORK + n
 
 
+@njit(cache=True, inline="always")
+def _scratch_views(scratch: np.ndarray, m: int, n: int) -> tuple:
+    """The work arrays in ``scratch`` (layout of ``jacobian_scratch``, the pivots aside): rp, rm, x,
+    q, v, acc, out, driver, cache, work."""
+    k = 2 * m + n
+    o = k + 3 * NQ
+    return (scratch[:m], scratch[m:2 * m], scratch[2 * m:k], scratch[k:k + NQ], scratch[k + NQ:k + 2 * NQ],
+            scratch[k + 2 * NQ:o], scratch[o:o + NOUT], scratch[o + NOUT:o + NOUT + 4],
+            scratch[o + NOUT + 4:o + NOUT + 4 + NMC], scratch[o + NOUT + 4 + NMC:o + NOUT + 4 + NMC + NWORK])
+
+
 @njit(cache=True)
 def residual_and_jacobian(x: np.ndarray, h: np.ndarray, q0: np.ndarray, solve: np.ndarray, n_h: int,
                           free_vref: bool, velocity: bool, p_target: float, vref0: float,
@@ -104,18 +115,7 @@ def residual_and_jacobian_into(x: np.ndarray, h: np.ndarray, q0: np.ndarray, sol
     no allocation."""
     m = f.size
     n = x.size
-    rp = scratch[:m]
-    rm = scratch[m:2 * m]
-    xw = scratch[2 * m:2 * m + n]
-    k = 2 * m + n
-    q = scratch[k:k + NQ]
-    v = scratch[k + NQ:k + 2 * NQ]
-    acc = scratch[k + 2 * NQ:k + 3 * NQ]
-    k += 3 * NQ
-    out = scratch[k:k + NOUT]
-    drv = scratch[k + NOUT:k + NOUT + 4]
-    mc = scratch[k + NOUT + 4:k + NOUT + 4 + NMC]
-    work = scratch[k + NOUT + 4 + NMC:k + NOUT + 4 + NMC + NWORK]
+    rp, rm, xw, q, v, acc, out, drv, mc, work = _scratch_views(scratch, m, n)
     _residual(x, q0, solve, n_h, free_vref, velocity, p_target, vref0, v_scale, xs, seat_state, free,
               mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, f, q, v, jl_w,
               iap_w, acc, out, drv, mc, work)
@@ -144,13 +144,10 @@ def residual_into(x: np.ndarray, q0: np.ndarray, solve: np.ndarray, n_h: int, fr
                   scratch: np.ndarray) -> None:
     """The residual alone at the positions ``x`` into ``f`` (one force evaluation), with the work
     arrays of ``residual_and_jacobian_into``."""
-    k = 2 * f.size + x.size
+    _, _, _, q, v, acc, out, drv, mc, work = _scratch_views(scratch, f.size, x.size)
     _residual(x, q0, solve, n_h, free_vref, False, p_target, vref0, v_scale, xs, seat_state, free,
-              mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, f,
-              scratch[k:k + NQ], scratch[k + NQ:k + 2 * NQ], jl_w, iap_w, scratch[k + 2 * NQ:k + 3 * NQ],
-              scratch[k + 3 * NQ:k + 3 * NQ + NOUT], scratch[k + 3 * NQ + NOUT:k + 3 * NQ + NOUT + 4],
-              scratch[k + 3 * NQ + NOUT + 4:k + 3 * NQ + NOUT + 4 + NMC],
-              scratch[k + 3 * NQ + NOUT + 4 + NMC:k + 3 * NQ + NOUT + 4 + NMC + NWORK])
+              mass, imass, jg, jl, ties, cps, opt, strands, mus, tissue, iap, seat, f, q, v, jl_w,
+              iap_w, acc, out, drv, mc, work)
 
 
 def kernel_arrays(model: Model) -> tuple:

@@ -8,7 +8,7 @@ from lumbar_fmu.model.occupant import Occupant
 from lumbar_fmu.model.study_parameters import model_parameters
 from lumbar_fmu.parameters.study_variables import study_variables
 from lumbar_fmu.solve.equilibrium import static_equilibrium
-from lumbar_fmu.solve.newton import lu_factor, lu_apply, lu_solve
+from lumbar_fmu.solve.newton import lu_apply, lu_factor
 from lumbar_fmu.solve.tangent import generalized_forces
 
 
@@ -27,8 +27,7 @@ def test_lu_factors_solve_like_lapack(n):
             y = rhs.copy()
             lu_apply(f, piv, y)
             np.testing.assert_allclose(y, ref, rtol=1e-9, atol=1e-9 * np.max(np.abs(ref)))
-    singular = np.ones((3, 3))
-    assert not lu_solve(singular, np.ones(3))
+    assert not lu_factor(np.ones((3, 3)), np.zeros(3))  # singular
     assert not lu_factor(np.full((2, 2), np.nan), np.zeros(2))
 
 
