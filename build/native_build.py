@@ -91,9 +91,6 @@ def source_hash() -> str:
 
     h = hashlib.sha256(f"{sys.version}|{numba.__version__}|{llvmlite.__version__}".encode())
     roots = [Path(lumbar_fmu.__file__).parent, Path(seats.__file__).parent]
-    shared = Path(lumbar_fmu.__file__).resolve().parents[1].parent / "shared" / "data"
-    if shared.is_dir():
-        roots.append(shared)
     for root in roots:
         for f in sorted(root.rglob("*")):
             if f.is_file() and f.suffix not in (".pyc", ".nbi", ".nbc") and "__pycache__" not in f.parts:

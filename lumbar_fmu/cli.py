@@ -1,4 +1,4 @@
-"""Command line: ``lumbar-fmu`` (the commands, their options and JSON keys: README, "Command line").
+"""Command line: ``lumbar-fmu`` (the commands and their options: docs/cli.md; the JSON keys: docs/getting-started.md).
 
 It only dispatches: each command parses its options, calls one library function, and prints the
 result's JSON (``--json``) or its text report (``analysis.report``). Errors of the library print one
@@ -246,7 +246,7 @@ PULSE_HELP = ("halfsine:<g>g:<ms>ms, triangle:<g>g:<rise_ms>ms:<ms>ms, slams:<g>
 def _activation_args(p: argparse.ArgumentParser, default: str = "relaxed",
                      none_help: str = "none: no active muscle (passive tissue and IAP remain)") -> None:
     p.add_argument("--activation", default=default, choices=ACTIVATIONS,
-                   help=f"muscle activation state (default {default}); {none_help}; *-study: the "
+                   help=f"muscle activation state (default {default}); {none_help}; relaxed-study, tensed-study: the "
                         "study's M50 states")
     p.add_argument("--act", default=None, metavar="GROUP=A,...",
                    help="custom activations per group in 0-1 (others 0), e.g. LUMULT=0.2,RECTABD=0.1")
@@ -407,7 +407,7 @@ def parser() -> argparse.ArgumentParser:
     _study_args(sw)
     sw.set_defaults(func=cmd_sweep)
 
-    wb = sub.add_parser("weibayes", help="the full-activation Weibayes risk curves (brief section 11)")
+    wb = sub.add_parser("weibayes", help="the full-activation Weibayes risk curves (Cox, chapter 6)")
     wb.add_argument("--json", action="store_true", help="print one JSON object")
     wb.set_defaults(func=cmd_weibayes)
 

@@ -1,2 +1,2 @@
 """The package version (read by the build backend and written into every FMU)."""
-__version__ = "0.2.0"
+__version__ = "0.3.0"

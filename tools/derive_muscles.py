@@ -1,7 +1,7 @@
 """Derive the sagittal muscle strands (``lumbar_fmu/parameters/data/muscle_strands.csv``) from MyoTorso.
 
-Source: ``../shared/data/myotorso/`` (MyoTorso, Walia et al. 2025, a MuJoCo conversion of the
-Christophy et al. 2012 OpenSim lumbar model; Apache-2.0, attribution in data/myotorso/NOTICE.md).
+Source: ``lumbar_fmu/parameters/data/myotorso/`` (MyoTorso, Walia et al. 2025, a MuJoCo conversion of the
+Christophy et al. 2012 OpenSim lumbar model; Apache-2.0, attribution in its NOTICE.md).
 
 Procedure (documented in the CSV header too):
 
@@ -42,7 +42,7 @@ from collections import defaultdict
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-MYO = ROOT.parent / "shared" / "data" / "myotorso"
+MYO = ROOT / "lumbar_fmu" / "parameters" / "data" / "myotorso"
 OUT = ROOT / "lumbar_fmu" / "parameters" / "data" / "muscle_strands.csv"
 GEOM = ROOT / "lumbar_fmu" / "parameters" / "data" / "spine_geometry.csv"
 

@@ -190,13 +190,13 @@ def weibayes(j: dict) -> str:
     """``lumbar-fmu weibayes``."""
     inc = j["incidence"]
     rows = [[k, f"{c['shape']:.3f}", f"{c['scale_N']:.0f}", f"{c['ci95_N'][0]:.0f}-{c['ci95_N'][1]:.0f}",
-             f"{c['tetanic_T12L1_N']:.0f}", f"{c['seed_scale_N']:.0f}", f"{c['difference_pct']:+.1f} %"]
+             f"{c['tetanic_T12L1_N']:.0f}", f"{c['study_scale_N']:.0f}", f"{c['difference_pct']:+.1f} %"]
             for k, c in j["curves"].items()]
     return "\n".join([
         f"convulsive therapy, thoracic/thoracolumbar fractures: men {inc['male']['fractured']}/"
         f"{inc['male']['n']}, women {inc['female']['fractured']}/{inc['female']['n']} "
         f"(lumbar fractures {inc['all']['lumbar_fractures']})",
-        table(rows, ["curve", "shape", "scale (N)", "95 % CI", "tetanic F (N)", "seed (N)", "difference"]),
+        table(rows, ["curve", "shape", "scale (N)", "95 % CI", "tetanic F (N)", "study (N)", "difference"]),
         j["method"]] + _strength_lines(j))
 
 
@@ -221,7 +221,7 @@ def _strength_lines(j: dict) -> list[str]:
         inside = sum(lo <= f <= hi for f in factors)
         out += ["", "the study's scales imply tetanic T12/L1 forces of " + ", ".join(gaps)
                 + f" (the factor on this model's force); {len(factors) - inside} of {len(factors)} lie outside "
-                f"the study's PCSASF range [{lo:g}, {hi:g}]: no PCSA is scaled to close the gap (README, Validation)"]
+                f"the study's PCSASF range [{lo:g}, {hi:g}]: no PCSA is scaled to close the gap (docs/validation.md)"]
     return out
 
 
@@ -244,7 +244,7 @@ def experiment(j: dict, plot: str | None = None) -> str:
     head = (f"potted spine, {j['subject']}, activation {j['activation']}, case {j['case']}: sacral displacement "
             f"D = {j['peak_displacement_mm']:.3f} mm (sin^2 pulse, 24 ms){preload}")
     extra = ([f"strain energy at the T12/L1 peak: {j['energy_at_peak_J']:.2f} J"]
-             + ([f"seed targets: {j['targets']}"] if j["targets"] else []) + [load_paths(j["load_paths"])]
+             + ([f"study targets: {j['targets']}"] if j["targets"] else []) + [load_paths(j["load_paths"])]
              + _plot_lines(plot))
     return head + "\n" + loads(j["peak"], j["risk"]["T12L1"], j["subject"], extra)
 

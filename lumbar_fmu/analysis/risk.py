@@ -1,4 +1,4 @@
-"""Injury risk and criteria (brief section 8).
+"""Injury risk and criteria (Cox).
 
 - T12/L1 fracture risk: Weibull P = 1 - exp(-(F/s)^k) of the peak axial compression. M50:
   k = 3.199, s = 5873 N (50 % at 5237 N). Female subjects scale the force by the T12/L1

@@ -1,4 +1,4 @@
-"""The study's muscle activation optimisation (brief section 7): the relaxed and tensed states.
+"""The study's muscle activation optimisation (Cox, chapter 3): the relaxed and tensed states.
 
 Setup: the ``standing`` model (sacrum fixed, the rest free in the sagittal plane) under gravity,
 abdomen pressurised to the 933 Pa baseline first. Constraints: torso CG AP displacement within 3 mm

@@ -1,8 +1,8 @@
-"""Calibration of the axial joint law to the study's potted-spine targets (brief section 9).
+"""Calibration of the axial joint law to the study's potted-spine targets (Cox, chapter 5).
 
 Three targets fix three unknowns: the quasi-static linear-region compressive stiffness of T12/L1
 (``K_COMPRESSION_QS_T12L1``; the other levels follow E*A/L), the flexion/extension stiffness of the
-levels above L5/S1 (``K_BEND_UPPER_NM_PER_DEG``, which the brief leaves open), and the failure-case
+levels above L5/S1 (``K_BEND_UPPER_NM_PER_DEG``, which the study does not give), and the failure-case
 sacral displacement (``POTTED_FAILURE_D``):
 
 1. sub-failure, D = 3 mm: T12/L1 peak compression 924 N;

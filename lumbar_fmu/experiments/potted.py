@@ -1,4 +1,4 @@
-"""The study's experiments (brief section 9): the potted spine.
+"""The study's experiments (Cox, chapter 5): the potted spine.
 
 T12 fixed in translation and rotation, the sacrum driven axially by d(t) = D sin^2(pi t / T),
 0 <= t <= T = 24 ms, no AP motion or rotation; L1-L5 free in the sagittal plane. Sub-failure:
@@ -10,7 +10,7 @@ E = integral of F_T12L1 dd over the sacral displacement.
 - The full model (any activation state): the study found its muscle states standing still under
   gravity and "then applied [them] during dynamic loading conditions" (Cox, chapter 7). So the
   run starts from that state: the standing model (sacrum fixed, every other body free, gravity,
-  torso, abdomen, musculature and IAP, brief section 7) is brought to its static equilibrium at
+  torso, abdomen, musculature and IAP, Cox, chapter 3) is brought to its static equilibrium at
   the activation (the gravity preload), and only then are T12 and T11 fixed where the preload put
   them and the sacrum driven from its place (``assembly.sacral_drive``). Every force is unchanged
   by the switch, so t = 0 is at rest with the joints carrying the gravity preload. Fixing T12 at
@@ -166,7 +166,7 @@ def sacral_displacement(case: str = "subfailure", peak_mm: float | None = None, 
     ``case``: ``subfailure`` (D = 3 mm) or ``failure`` (the calibrated D); ``peak_mm`` sets D
     directly (mm, 0 < D <= 20). ``activation``: ``none`` is the study's osteoligamentous spine (no
     torso, muscles or IAP); any other state (relaxed, tensed, ...) adds the musculature and the IAP
-    (brief section 9: predictions, not calibrations), preloaded at static equilibrium first.
+    (Cox, chapter 5: predictions, not calibrations), preloaded at static equilibrium first.
     ``dt``: the internal step (default the model's).
     """
     if case not in CASES:

@@ -173,7 +173,7 @@ def _check_level(peak_g: float, duration_ms: float) -> None:
 
 
 # ----------------------------------------------------------------------------------------------
-# Named standard pulses (brief seats-and-pulses.md). FAA pulses are ideal triangles: peak at the
+# Named standard pulses (14 CFR 23/25/27/29.562). FAA pulses are ideal triangles: peak at the
 # rise time, linear fall to zero, total duration T = 2 dv / peak so that the velocity change is the
 # regulation's minimum. "-spine" variants project the test's combined vector on the spine axis: the
 # first (vertical/combined) dynamic test of 14 CFR 23/25/27/29.562(b)(1) directs the impact 30 deg

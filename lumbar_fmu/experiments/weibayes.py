@@ -1,4 +1,4 @@
-"""Full-activation injury risk from convulsive therapy (brief section 11): a Weibayes analysis.
+"""Full-activation injury risk from convulsive therapy (Cox, chapter 6): a Weibayes analysis.
 
 Weibayes is the Weibull maximum-likelihood estimate of the scale when the shape is known: for
 failure loads t_i (r of them) and suspensions s_j (loads survived),
@@ -152,20 +152,20 @@ def analysis(shape: float = C.RISK_SHAPE_M50) -> dict:
         area = ratios[sex]["area_2014_over_1939"]
         for era, scale, ci in ((1945, eta, (lo, hi)), (2010, eta * area, (lo * area, hi * area))):
             name = f"{sex}_{era}"
-            seed = float(table[name]["scale_N"])
+            study = float(table[name]["scale_N"])
             curves[name] = {"shape": shape, "scale_N": scale, "ci95_N": list(ci),
                             "quantal_mle_scale_N": quantal_scale(f_1945, n, r, shape) * (area if era == 2010 else 1.0),
                             "force_at_50pct_N": scale * math.log(2.0) ** (1.0 / shape),
-                            "seed_scale_N": seed, "seed_scale_sd_N": float(table[name]["scale_sd_N"]),
-                            "difference_pct": 100.0 * (scale / seed - 1.0)}
+                            "study_scale_N": study, "study_scale_sd_N": float(table[name]["scale_sd_N"]),
+                            "difference_pct": 100.0 * (scale / study - 1.0)}
         curves[f"{sex}_1945"]["tetanic_T12L1_N"] = f_1945
         curves[f"{sex}_2010"]["tetanic_T12L1_N"] = f_2014
         for era in (1945, 2010):
             c = curves[f"{sex}_{era}"]
             # the scale is proportional to the tetanic force (the shape fixed): the force the study's
             # scale implies, and the PCSA factor that would give it (every strand scales with PCSA)
-            c["implied_tetanic_T12L1_N"] = c["tetanic_T12L1_N"] * c["seed_scale_N"] / c["scale_N"]
-            c["pcsa_factor_needed"] = c["seed_scale_N"] / c["scale_N"]
+            c["implied_tetanic_T12L1_N"] = c["tetanic_T12L1_N"] * c["study_scale_N"] / c["scale_N"]
+            c["pcsa_factor_needed"] = c["study_scale_N"] / c["scale_N"]
     pcsa = next(v for v in study_variables() if v.name == "PCSASF")
     return {"incidence": inc, "era_ratios": ratios, "shape": shape, "curves": curves,
             "strength": {s: tetanus_strength(s) for s in ("M50", "F50")},

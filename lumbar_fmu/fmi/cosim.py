@@ -8,7 +8,7 @@ seat: ours or a user's) and ``cosim_seat_fmu`` (a user's seat FMU, its ports map
 each communication step (a libcosim override manipulator), sampled at the middle of the step.
 libcosim's fixed-step master steps both FMUs from the same time and then exchanges the outputs
 (Jacobi), so each sees the other's values one communication step late: the step must be short
-against the coupling's fastest mode (see README, "Seats", for the step that meets the 2 %
+against the coupling's fastest mode (see docs/seats.md, "Co-simulation step", for the step that meets the 2 %
 agreement with the monolithic solve). Needs the ``cosim`` extra (libcosimpy).
 """
 from __future__ import annotations

@@ -15,7 +15,7 @@ from xml.etree import ElementTree as ET
 from ..parameters.anatomy import CONTRACT_JOINTS
 from .variables import MODEL_IDENTIFIERS
 
-#: recommended communication step of the seat-occupant co-simulation (s): README, "Seats"
+#: recommended communication step of the seat-occupant co-simulation (s): docs/seats.md, "Co-simulation step"
 COSIM_STEP = 1e-4
 #: the longest communication step of each seat's co-simulation that stays stable and within 1 % of
 #: the monolithic solve in T12/L1 peak force (s), measured by tools/cosim_step_limits.py over the

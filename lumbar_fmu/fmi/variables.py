@@ -1,4 +1,4 @@
-"""Every FMU's variables: names, units, descriptions and ranges (the FMU contract; README, "The ports").
+"""Every FMU's variables: names, units, descriptions and ranges (the FMU contract; docs/fmu.md, "The ports").
 
 One table per FMU (``lumbar_spine_variables``, ``seat_variables``) serves the FMU's registration of
 its variables, its parameter checks, the build's ``modelDescription.xml`` (units, min/max,

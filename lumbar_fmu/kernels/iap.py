@@ -1,9 +1,9 @@
-"""Intra-abdominal pressure (brief section 5): a fluid-filled abdominal volume.
+"""Intra-abdominal pressure (Cox): a fluid-filled abdominal volume.
 
 The volume spans from the pelvic floor (on the pelvis) to the diaphragm (on the T11/torso body):
     V = A H - lambda T_abd,      p = p_ref + (K / V0) (V_ref - V)
 with H the distance between the two centres, A = V0 / H0 the cavity's cross-section, K the bulk
-modulus from E and nu of the brief, and T_abd the tension of the abdominal-wall muscles (EO, IO, RA):
+modulus from the study's E and nu, and T_abd the tension of the abdominal-wall muscles (EO, IO, RA):
 their pull takes the wall in. The pressure pushes diaphragm and pelvic floor apart with force p A
 along the line between them: a load path in parallel with the spine. ``V_ref`` is set by the
 baseline equilibration (``solve/equilibrium.py``) so that p equals the baseline (933 Pa) at rest.

@@ -1,4 +1,4 @@
-"""The intervertebral joint laws (brief section 3) and joint kinematics, as inlined Numba kernels.
+"""The intervertebral joint laws (Cox) and joint kinematics, as inlined Numba kernels.
 
 Axial: nonlinear compression (a toe, then linear), tension linear and softer. Bending: linear, or
 the L5/S1 law after Adams (stiffening from a neutral zone). Each law comes with its strain energy

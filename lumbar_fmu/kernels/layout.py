@@ -62,7 +62,7 @@ MODE_SEATED, MODE_POTTED = 0, 1
 # Work buffer of the force kernel: cos and sin of every body's pitch
 NWORK = 2 * NB
 
-# Muscle groups (brief section 4), in the contract's order
+# Muscle groups (Cox), in the contract's order
 NG = 11
 assert len(GROUPS) == NG
 

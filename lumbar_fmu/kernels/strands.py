@@ -1,4 +1,4 @@
-"""Hill-type muscle strands (brief section 4): the force kernels on flat arrays.
+"""Hill-type muscle strands (Cox): the force kernels on flat arrays.
 
 Force of one strand (both sides of the bilateral pair), along its line:
     F = F0 [a f_l(l~) f_v(v~) + f_pe(l~) + d v~],  F >= 0 (a muscle pulls, never pushes)

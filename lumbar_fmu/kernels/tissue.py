@@ -1,4 +1,4 @@
-"""Passive trunk tissue (brief section 5): two viscoelastic columns in parallel with the spine.
+"""Passive trunk tissue (Cox): two viscoelastic columns in parallel with the spine.
 
 Each column joins a point of the pelvis and a point of the T11/torso body. Its tension is
     F = k_inf (L - L0) + sum_i f_i,   df_i/dt = k_i dL/dt - beta_i f_i

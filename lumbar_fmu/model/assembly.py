@@ -1,6 +1,6 @@
 """Assemble the flat parameter arrays the kernels take, for one subject and boundary condition.
 
-Three boundary conditions share the same equations (brief sections 2, 7 and 9):
+Three boundary conditions share the same equations (Cox, chapters 3 and 5):
 
 - ``seated``: the occupant. Sacrum/pelvis (with the pelvis, buttock and thigh mass), T12-L5
   vertebrae, T11 with the upper torso rigidly tied to it, and the abdominal contents on their ties.
@@ -8,7 +8,7 @@ Three boundary conditions share the same equations (brief sections 2, 7 and 9):
   driver (seat-pan acceleration input), or with a seat (``seats``) over a floor that is the driver.
 - ``potted``: the study's osteoligamentous experiment. T12 (and T11 above it) fixed, the sacrum
   driven axially by the driver (no AP motion, no rotation), L1-L5 free, no torso, no soft tissue.
-- ``standing``: the activation-optimisation setup (brief section 7): sacrum fixed, every other
+- ``standing``: the activation-optimisation setup (Cox, chapter 3): sacrum fixed, every other
   body free in the sagittal plane, gravity, no seat.
 
 With ``muscles`` the 11 Hill-type groups (``muscles.py``, targets ``activation``) and the passive
@@ -357,7 +357,7 @@ def build_model(subject: "str | int | Subject" = "M50", boundary: str = "seated"
 
 
 def sacral_drive(model: Model, q: np.ndarray) -> Model:
-    """The potted boundary of the study's full-model experiment (brief section 9) on a ``standing``
+    """The potted boundary of the study's full-model experiment (Cox, chapter 5) on a ``standing``
     ``model`` at its gravity equilibrium ``q``: T12 and T11 (with the torso) fixed where the
     preload put them, the sacrum driven axially from its place, L1-L5 and the abdomen free. Every
     force stays as it was, so ``q`` is still the static equilibrium of the free bodies."""

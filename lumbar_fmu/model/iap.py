@@ -1,4 +1,4 @@
-"""The intra-abdominal pressure's parameters from the brief (section 5): the 8.67 L abdomen, its bulk
+"""The intra-abdominal pressure's parameters from the study (Cox): the 8.67 L abdomen, its bulk
 modulus, the diaphragm and pelvic-floor centres and the abdominal wall's coupling
 (``kernels.iap`` applies them)."""
 from __future__ import annotations
@@ -13,7 +13,7 @@ from ..parameters import constants as C
 
 
 def bulk_modulus() -> float:
-    """K = E / (3 (1 - 2 nu)) (Pa), brief section 5."""
+    """K = E / (3 (1 - 2 nu)) (Pa), Cox."""
     return C.IAP_E / (3.0 * (1.0 - 2.0 * C.IAP_NU))
 
 

@@ -1,4 +1,4 @@
-"""The joint-law array of a subject (brief section 3): per joint the axial, shear and bending laws
+"""The joint-law array of a subject (Cox): per joint the axial, shear and bending laws
 with their dampers, scaled from the M50 tables (``subject_scaling.csv``) by the subject's ratios."""
 from __future__ import annotations
 

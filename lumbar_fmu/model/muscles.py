@@ -1,4 +1,4 @@
-"""The musculature's arrays from data (brief section 4): the strand table (``data/muscle_strands.csv``,
+"""The musculature's arrays from data (Cox): the strand table (``data/muscle_strands.csv``,
 groups and PCSA in ``data/muscle_groups.csv``), the Hill parameters, and the groups' moment arms."""
 from __future__ import annotations
 
@@ -73,7 +73,7 @@ def strand_array(subject: "str | int", body_cg: np.ndarray, scale: float, pcsa_s
     """(n, NST) strand array for ``subject``; ``body_cg`` (NB, 2) the reference body CGs.
 
     Attachments scale with the subject's geometry; pelvic attachments widen laterally with the
-    ischium breadth ratio (brief section 6); ``disp_sf`` scales the attachment offsets (x, y, z) of
+    ischium breadth ratio (Cox); ``disp_sf`` scales the attachment offsets (x, y, z) of
     the sensitivity study (dispSFx/y/z).
     """
     c = _strand_columns()

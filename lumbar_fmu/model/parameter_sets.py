@@ -40,7 +40,7 @@ class MuscleParameters:
 
 @dataclass(frozen=True)
 class BodyParameters:
-    """Body mass and geometry knobs of the sensitivity study (brief section 10): offsets of the
+    """Body mass and geometry knobs of the sensitivity study (Cox, chapter 4): offsets of the
     vertebral CGs in X (m, anterior positive; ``cg_dx`` per body Sacrum, L5 ... L1, T12, T11: the
     bone's mass point moves, the joints and attachments stay), of the upper torso CG (m), and scale
     factors on the vertebral masses and pitch inertias."""

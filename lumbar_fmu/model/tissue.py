@@ -1,4 +1,4 @@
-"""The passive trunk tissue's columns from data (brief section 5): two Prony-series columns of
+"""The passive trunk tissue's columns from data (Cox): two Prony-series columns of
 ``passive_muscle.csv`` between the pelvis and the T11/torso body (``kernels.tissue`` integrates
 them)."""
 from __future__ import annotations

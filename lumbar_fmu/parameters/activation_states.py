@@ -1,4 +1,4 @@
-"""Muscle activation states (brief sections 4 and 7): the 11 target activations a run holds.
+"""Muscle activation states (Cox, chapter 3): the 11 target activations a run holds.
 
 States: ``none`` (no active muscle; the passive tissue and the IAP remain), ``relaxed`` and
 ``tensed`` (named, per subject: this model's optimised states, ``data/activation_states.csv``,

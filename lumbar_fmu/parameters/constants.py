@@ -1,13 +1,12 @@
 """Every scalar model parameter, with its source. SI units unless the name says otherwise.
 
 Tables live in ``lumbar_fmu/parameters/data/*.csv`` (each opens with a ``#`` line naming its source); scalars
-live here. "Brief" means the project's model brief, which condenses the PhD study the model
-re-creates (Cox, C. A., *Computational Modeling of the Lumbar Spine: Active Musculature and
-Intra-abdominal Pressure in Compressive Loading*, Duke University). Values marked *chosen* fill a
-gap the brief leaves open: each names the published value it rests on and is a named parameter that
-can be varied.
+live here. The model re-creates Cox's dissertation (Cox, C. A., *Computational Modeling of the Lumbar
+Spine: Active Musculature and Intra-abdominal Pressure in Compressive Loading*, PhD dissertation,
+Department of Biomedical Engineering, Duke University). Values marked *chosen* fill a gap the study
+leaves open: each names the published value it rests on and is a named parameter that can be varied.
 
-Frames and signs (brief section 1): sagittal plane, x anterior, z superior, pitch positive in flexion
+Frames and signs (Cox): sagittal plane, x anterior, z superior, pitch positive in flexion
 (the top of a body moves anterior). The model origin is the sacrum CG.
 """
 from __future__ import annotations
@@ -21,7 +20,7 @@ DEG = math.pi / 180.0
 # --------------------------------------------------------------------------------------------------
 # General
 # --------------------------------------------------------------------------------------------------
-#: Standard gravity (m/s^2), brief section 1 (its one home is ``seats.parameters``, which the
+#: Standard gravity (m/s^2), Cox (its one home is ``seats.parameters``, which the
 #: seat models share); accepted gravity: the seated occupant GRAVITY_RANGE, the standing and potted
 #: models and the seats alone 0-GRAVITY_MAX m/s^2.
 GRAVITY = STANDARD_GRAVITY
@@ -42,39 +41,39 @@ GRAVITY = STANDARD_GRAVITY
 #: Mars's 3.71 inside). Not a model constant: no model value was changed to widen it.
 GRAVITY_RANGE = (1.0, 18.0)
 #: Time a run lasts beyond its pulse unless told otherwise, so that late peaks are caught (s);
-#: fmu-interface.md: "the pulse plus 150 ms".
+#: *Chosen*: a product default, not a model constant (`--duration` overrides it).
 RUN_TAIL = 0.150
 
 # --------------------------------------------------------------------------------------------------
-# Upper torso (head, arms, thorax), brief section 2
+# Upper torso (head, arms, thorax), Cox
 # --------------------------------------------------------------------------------------------------
-#: Upper torso point mass (kg), rigidly tied to T11. Brief section 2 (70 kg male, Zatsiorsky fractions).
+#: Upper torso point mass (kg), rigidly tied to T11. Cox (70 kg male, Zatsiorsky fractions).
 TORSO_MASS = 18.94
-#: Upper torso CG, anterior of the sacrum CG (m). Brief section 2.
+#: Upper torso CG, anterior of the sacrum CG (m). Cox.
 TORSO_X = 0.027
-#: Upper torso CG, superior of the sacrum CG (m). Brief section 2.
+#: Upper torso CG, superior of the sacrum CG (m). Cox.
 TORSO_Z = 0.45
 #: Upper torso pitch inertia about its CG (kg m^2). *Chosen*: composite of de Leva (1996) male
 #: segments (upper trunk 15.96 %, head+neck 6.94 %, both arms 9.88 % of 70 kg; sagittal radii of
 #: gyration 50.5 %, 30.3 % and ~28 % of segment length; parallel-axis terms for the head CG ~0.20 m
 #: above and the arm CGs ~0.10 m below the composite CG) gives 0.40 kg m^2 for 22.9 kg; scaled to the
-#: brief's 18.94 kg: 0.33 kg m^2.
+#: study's 18.94 kg: 0.33 kg m^2.
 TORSO_PITCH_INERTIA = 0.33
 
 # --------------------------------------------------------------------------------------------------
-# Trunk soft tissue (abdominal contents), brief section 2
+# Trunk soft tissue (abdominal contents), Cox
 # --------------------------------------------------------------------------------------------------
 # The study carries ~8.6 kg of trunk soft tissue in finite-element solids. Here it is one lumped
 # abdominal mass (2 translational DOF) anterior of the lumbar spine, tied through the passive tissue
 # (mesentery, peritoneum, abdominal wall) by spring-dampers to each lumbar vertebra T12-L5 and, through
 # the pelvic floor, to the pelvis. Its weight is therefore shared between the spine (via the ties) and
 # the pelvis (via the pelvic floor), and it lags the skeleton in an impact as a wobbling mass.
-#: Initial abdominal volume (m^3) and its fluid's density (kg/m^3): brief section 5 (95 % water,
+#: Initial abdominal volume (m^3) and its fluid's density (kg/m^3): Cox (95 % water,
 #: 5 % air). The abdominal contents are that fluid.
 IAP_VOLUME = 8.67e-3
 IAP_DENSITY = 993.36
-#: Abdominal soft-tissue mass (kg): the IAP fluid, 8.67e-3 m^3 x 993.36 kg/m^3 = 8.612 kg (brief
-#: section 5), the "about 8.6 kg of abdominal contents" of brief section 2.
+#: Abdominal soft-tissue mass (kg): the IAP fluid, 8.67e-3 m^3 x 993.36 kg/m^3 = 8.612 kg (Cox),
+#: the study's "about 8.6 kg of abdominal contents".
 ABDOMEN_MASS = IAP_VOLUME * IAP_DENSITY
 #: Abdominal-contents centroid (m, model frame). *Chosen*: the abdominal cavity centroid lies about
 #: 7 cm anterior of the lumbar vertebral bodies (L3 CG x = 0.0174) and midway between the pelvic floor
@@ -97,8 +96,8 @@ ABDOMEN_PELVIC_FLOOR_SHARE = 0.5
 ABDOMEN_TIE_LEVELS = ("L5", "L4", "L3", "L2", "L1", "T12")
 
 #: Paraspinal and psoas passive muscle carried by each lumbar vertebra, T12 ... L5 (kg), in the seated
-#: occupant. The brief's trunk soft tissue is passive muscle plus ~8.6 kg of abdominal contents
-#: (section 2). *Chosen*: lumbar muscle cross-sections (Marras 2001 / McGill 1988 regressions: erector
+#: occupant. The study's trunk soft tissue is passive muscle plus ~8.6 kg of abdominal contents
+#: (Cox). *Chosen*: lumbar muscle cross-sections (Marras 2001 / McGill 1988 regressions: erector
 #: spinae ~2 x 20 cm^2, multifidus ~2 x 8, quadratus lumborum ~2 x 5, psoas ~2 x 15; ~96 cm^2 in
 #: all) over the 18 cm from T12 to S1 at 1.06 g/cm^3 (passive_muscle.csv) give ~1.8 kg, i.e. 0.3 kg
 #: per level, tied rigidly to the vertebra it surrounds.
@@ -117,7 +116,7 @@ MUSCLE_MASS_LEVELS = ("L5", "L4", "L3", "L2", "L1", "T12")
 # The bare osteoligamentous spine barely holds the torso (Crisco and Panjabi 1992: the bare lumbar
 # spine buckles under ~90 N); in vivo the trunk muscles' tone and reflexes and the passive trunk
 # tissues hold the seated posture. With the spine alone the seated model's lowest mode, the torso
-# pitching forward on the lumbar chain, sits at 0.4 Hz (with the brief's 6.77 N m/deg at every level
+# pitching forward on the lumbar chain, sits at 0.4 Hz (with the study's 6.77 N m/deg at every level
 # it is unstable). This element is a rotational spring-damper between the pelvis and the T11/torso
 # body that stands for that postural stiffness: it carries moment only, so every axial and shear
 # load still passes through the spine; it lifts the pitch mode to 0.8 Hz.
@@ -131,7 +130,7 @@ POSTURE_STIFFNESS = 100.0
 POSTURE_DAMPING = 12.0
 
 # --------------------------------------------------------------------------------------------------
-# Pelvis, buttocks and thighs of the seated occupant (brief section 2 leaves these open)
+# Pelvis, buttocks and thighs of the seated occupant (the study leaves these open)
 # --------------------------------------------------------------------------------------------------
 #: Mass rigidly carried by the sacrum/pelvis body in the seated occupant (kg), besides the sacrum bone.
 #: *Chosen*: de Leva (1996) male lower trunk 11.17 % of 70 kg (7.82 kg) plus half of both thighs
@@ -214,19 +213,19 @@ POSTURE_DELAY = 0.070
 #: excursion's contribution to the sixth-power sum is complete to 1e-6.
 DOSE_END_FRACTION = 0.1
 # --------------------------------------------------------------------------------------------------
-# Intervertebral joints (brief section 3), seven: L5S1, L4L5, L3L4, L2L3, L1L2, T12L1, T11T12
+# Intervertebral joints (Cox), seven: L5S1, L4L5, L3L4, L2L3, L1L2, T12L1, T11T12
 # --------------------------------------------------------------------------------------------------
-#: Rate scale factor of the compressive stiffness (brief section 3: Brinckmann 1988 scaled by ~2 to
+#: Rate scale factor of the compressive stiffness (Cox: Brinckmann 1988 scaled by ~2 to
 #: blast rates; sensitivity_ranges.csv ComSF 1.5-2.5).
 COM_SF = 2.0
 #: Per-level compressive stiffness follows E*A/L of subject_scaling.csv (Brinckmann 1988), M50 column,
-#: T12/L1 ... L4/L5. L5/S1, absent there, is slightly softer than the upper levels (brief section 3):
+#: T12/L1 ... L4/L5. L5/S1, absent there, is slightly softer than the upper levels (Cox):
 #: *chosen* 0.9 x L4/L5. T11/T12, also absent, is *chosen* as T12/L1 x 0.93, the endplate-area step
 #: per level at the thoracolumbar junction (Panjabi et al. 1992, Spine 17:299).
 L5S1_AXIAL_FACTOR = 0.9
 T11T12_AREA_FACTOR = 0.93
 #: Quasi-static linear-region compressive stiffness of the T12/L1 joint (N/m), before COM_SF.
-#: CALIBRATED (brief section 9) so that the potted-spine experiment gives T12/L1 peaks of 924 N at
+#: CALIBRATED (Cox, chapter 5) so that the potted-spine experiment gives T12/L1 peaks of 924 N at
 #: D = 3 mm and 4809 N with 34.5 J at the failure D. See ``lumbar_fmu/calibration.py`` for the
 #: procedure and the values it reached; the rest of the levels scale with REL_COMPRESSION_STIFFNESS.
 K_COMPRESSION_QS_T12L1 = 3.420e6
@@ -235,15 +234,15 @@ K_COMPRESSION_QS_T12L1 = 3.420e6
 #: motion-segment compression curves (Brinckmann et al. 1988; Markolf 1972: stiffening over the
 #: first ~0.5 mm, up to a few hundred N).
 COMPRESSION_TOE = 0.5e-3
-#: Tensile stiffness as a fraction of the compressive linear-region stiffness. *Chosen*: brief
-#: section 3 ("much softer than compression"); lumbar FSU tensile stiffness is roughly an order of
+#: Tensile stiffness as a fraction of the compressive linear-region stiffness. *Chosen*: Cox
+#: ("much softer than compression"); lumbar FSU tensile stiffness is roughly an order of
 #: magnitude below compressive (Markolf 1972, J Bone Joint Surg 54A:511; Pintar et al. 1992).
 TENSION_RATIO = 0.1
 #: Axial and AP-shear damper (N s/m). *Chosen*: the translational joint damper of the de Jager
 #: (1996) cervical multibody model, which the study's DMPtSF scales (sensitivity_ranges.csv).
 C_AXIAL = 1000.0
 C_SHEAR = 1000.0
-#: AP shear stiffness (N/m): brief section 3, scaled from a cervical model by endplate area.
+#: AP shear stiffness (N/m): Cox, scaled from a cervical model by endplate area.
 #: Cervical C4-C5 anterior shear stiffness 62 N/mm (Moroney et al. 1988, J Biomech 21:769) over a
 #: cervical endplate of ~2.0 cm^2 (Panjabi et al. 1991, Spine 16:861): 31 N/mm per cm^2 of endplate.
 K_SHEAR_PER_AREA = 62.0e3 / 2.0  # N/m per cm^2
@@ -252,9 +251,9 @@ SHEAR_SF = 1.0
 #: L5/S1: *chosen* equal to L4/L5 (S1 and L5 endplates are of similar size); T11/T12: T12/L1 x
 #: T11T12_AREA_FACTOR.
 #: Flexion/extension stiffness of L5/S1 (N m/deg): the combined Adams 1980/1991/1994 value, M50
-#: (brief section 3, subject_scaling.csv).
+#: (Cox, subject_scaling.csv).
 K_BEND_NM_PER_DEG = 6.77
-#: Flexion/extension stiffness of T11/T12 ... L4/L5 (N m/deg), linear. The brief gives no value for
+#: Flexion/extension stiffness of T11/T12 ... L4/L5 (N m/deg), linear. The study gives no value for
 #: these levels. CALIBRATED (calibration.py): with 6.77 N m/deg at every level the lordotic chain bows
 #: under the sacral push and its force-displacement response softens, which cannot meet both
 #: failure targets (4809 N with 34.5 J). The calibrated value is of the order of a disc's rotational
@@ -263,7 +262,7 @@ K_BEND_NM_PER_DEG = 6.77
 #: rise of flexion stiffness under compressive preload (Janevic et al. 1991, Spine 16:206).
 K_BEND_UPPER_NM_PER_DEG = 32.30
 BEND_SF = 1.0
-#: L5/S1 bending is nonlinear (brief section 3, after Adams): M = k0 phi + (k - k0) phi^3 / (3 phi_ref^2),
+#: L5/S1 bending is nonlinear (Cox, after Adams): M = k0 phi + (k - k0) phi^3 / (3 phi_ref^2),
 #: so the tangent stiffness rises from k0 in the neutral zone to the Adams stiffness k at phi_ref.
 #: *Chosen*: k0 = 0.25 k and phi_ref = 10 deg, the flexion at which Adams et al. (1980, Spine 5:245)
 #: loaded lumbar joints to their elastic limit.
@@ -277,12 +276,12 @@ DMPT_SF = 1.0
 DMPR_SF = 1.0
 
 # --------------------------------------------------------------------------------------------------
-# Active muscles (brief section 4): Hill-type strands of data/muscle_strands.csv, groups of
+# Active muscles (Cox): Hill-type strands of data/muscle_strands.csv, groups of
 # data/muscle_groups.csv. F = F0 [a f_l f_v + f_pe + d v/vmax], F0 = PCSA sigma_max (both sides).
 # --------------------------------------------------------------------------------------------------
-#: Maximal isometric stress (Pa). Brief section 4 (sensitivity_ranges.csv IsostressSF 0.25-0.75 MPa).
+#: Maximal isometric stress (Pa). Cox (sensitivity_ranges.csv IsostressSF 0.25-0.75 MPa).
 SIGMA_MAX = 0.5e6
-#: Activation time constants (s), first-order dynamics. Brief section 4 (Cox, Table 5).
+#: Activation time constants (s), first-order dynamics. Cox, Table 5.
 TAU_ACTIVATION = 0.015
 TAU_DEACTIVATION = 0.040
 #: Winters-type force-length: f_l = exp(-((L/L0 - 1)/sk)^2). sk: sensitivity_ranges.csv (Winters).
@@ -315,7 +314,7 @@ ISOSTRESS_SF = 1.0
 MUSCLE_UPDATE_EVERY = 2
 
 # --------------------------------------------------------------------------------------------------
-# Passive trunk tissue (brief section 5): Ogden rubber with a five-term Prony series
+# Passive trunk tissue (Cox): Ogden rubber with a five-term Prony series
 # (passive_muscle.csv, Hedenstierna and Halldin 2008), lumped into two columns in parallel with the
 # spine between the pelvis and the T11/torso body: posterior (paraspinal muscle) and anterior
 # (abdominal wall). Each column: axial stiffness k = 3 G A / L (incompressible, nu 0.49 ~ 0.5) per
@@ -337,14 +336,14 @@ PASS_STIFF_SF = 1.0
 ELR_SF = 1.0  # scales the viscous (Prony) terms: energy loss ratio
 
 # --------------------------------------------------------------------------------------------------
-# Intra-abdominal pressure (brief section 5)
+# Intra-abdominal pressure (Cox)
 # --------------------------------------------------------------------------------------------------
 #: The abdominal volume and fluid density (IAP_VOLUME, IAP_DENSITY) are given with the abdominal
 #: mass above.
-#: Elastic compliance of the abdomen from E and nu (brief section 5): bulk modulus K = E/(3(1-2 nu)).
+#: Elastic compliance of the abdomen from E and nu (Cox): bulk modulus K = E/(3(1-2 nu)).
 IAP_E = 78.96e3
 IAP_NU = 0.33
-#: Baseline pressure (Pa), equilibrated before any dynamic load: brief section 5 (IAPinit 933.26).
+#: Baseline pressure (Pa), equilibrated before any dynamic load: Cox (IAPinit 933.26).
 IAP_BASELINE = 933.26
 #: Diaphragm and pelvic-floor centres (m, model frame): the pressure pushes them apart along the
 #: line between them with area A = V0 / H. *Chosen*: 6 cm anterior of the spine, the diaphragm dome
@@ -359,23 +358,23 @@ IAP_FLOOR = (0.06, -0.02)
 IAP_MAX_RISE = 8.0e3
 
 # --------------------------------------------------------------------------------------------------
-# Potted-spine experiment (brief section 9)
+# Potted-spine experiment (Cox, chapter 5)
 # --------------------------------------------------------------------------------------------------
-#: Sacral displacement pulse d(t) = D sin^2(pi t / T) for 0 <= t <= T (brief section 9).
+#: Sacral displacement pulse d(t) = D sin^2(pi t / T) for 0 <= t <= T (Cox, chapter 5).
 POTTED_PULSE_DURATION = 0.024
-#: Sub-failure case: D = 3 mm (brief section 9).
+#: Sub-failure case: D = 3 mm (Cox, chapter 5).
 POTTED_SUBFAILURE_D = 3.0e-3
 #: Failure case: D reaching the study's failure peak of 4809 N (CALIBRATED, see calibration.py).
 POTTED_FAILURE_D = 12.818e-3
-#: Calibration targets (brief section 9): the study's values, which the calibration reached.
+#: Calibration targets (Cox, chapter 5): the study's values, which the calibration reached.
 TARGET_SUBFAILURE_PEAK = 924.0
 TARGET_FAILURE_PEAK = 4809.0
 TARGET_FAILURE_ENERGY = 34.5
 TARGET_FAILURE_RISK = 0.41
 #: The study's per-level trend of the sub-failure peaks: compression rises from T12/L1 to L5/S1,
-#: "about 930-1200 N" (brief section 9).
+#: "about 930-1200 N" (Cox, chapter 5).
 STUDY_SUBFAILURE_LEVEL_RANGE = (930.0, 1200.0)
-#: The study's whole-model sub-failure predictions (Cox, chapter 5.3.2, as issue 13 quotes them):
+#: The study's whole-model sub-failure predictions (Cox, chapter 5.3.2):
 #: T12/L1 peaks of M50 relaxed, M50 tensed, F85 relaxed, and the M50 relaxed value the study sets
 #: the F85 one against (N). Validation references, not calibration targets.
 STUDY_SUBFAILURE_RELAXED = 245.0
@@ -387,15 +386,15 @@ STUDY_SUBFAILURE_M50_RELAXED_VS_F85 = 258.0
 STUDY_GRAVITY_TENSED_T12L1 = 2623.0
 
 # --------------------------------------------------------------------------------------------------
-# Injury risk and criteria (brief section 8)
+# Injury risk and criteria (Cox)
 # --------------------------------------------------------------------------------------------------
 #: T12/L1 Weibull, M50: P = 1 - exp(-(F/s)^k). 50 % risk at 5237 N.
 RISK_SHAPE_M50 = 3.199
 RISK_SCALE_M50 = 5873.0
-#: The brief's 50 % T12/L1 force (N), the activation optimisation's compression limit (brief
-#: sections 7 and 8).
+#: The study's 50 % T12/L1 force (N), the activation optimisation's compression limit (Cox,
+#: chapter 3).
 T12L1_COMPRESSION_LIMIT = 5237.0
-#: DRIz single-DOF model (brief section 8).
+#: DRIz single-DOF model (Cox).
 DRI_OMEGA = 52.9
 DRI_ZETA = 0.224
 #: DRIz levels: 18 is about 5 % spinal injury risk; NATO AEP-55 limit 17.7.
@@ -405,11 +404,11 @@ DRI_AEP55_LIMIT = 17.7
 FAA_LUMBAR_LIMIT = 6672.0
 
 # --------------------------------------------------------------------------------------------------
-# Muscle activation optimisation (brief section 7)
+# Muscle activation optimisation (Cox, chapter 3)
 # --------------------------------------------------------------------------------------------------
-#: Torso CG AP displacement allowed at the optimised posture (m): brief section 7.
+#: Torso CG AP displacement allowed at the optimised posture (m): Cox, chapter 3.
 TORSO_AP_LIMIT = 3.0e-3
-#: Start and bounds of the relaxed (min sum a^2) and tensed (max sum F) optimisations: brief 7.
+#: Start and bounds of the relaxed (min sum a^2) and tensed (max sum F) optimisations: Cox, chapter 3.
 RELAXED_START, RELAXED_BOUNDS = 0.15, (0.001, 0.25)
 TENSED_START, TENSED_BOUNDS = 0.01, (0.001, 1.0)
 
@@ -440,7 +439,7 @@ MAX_JOINT_COMPRESSION = 6.0e-3
 # --------------------------------------------------------------------------------------------------
 #: Largest joint compression or distraction (m): the height of a lumbar disc, ~10 mm (Pooni,
 #: Hukins, Harris et al. 1986, Spine 11:57: lumbar disc heights 8-12 mm). Compressed that far the
-#: endplates meet (the vertebrae fracture first: the brief's 50 % T12/L1 load needs ~1 mm); pulled
+#: endplates meet (the vertebrae fracture first: the study's 50 % T12/L1 load needs ~1 mm); pulled
 #: that far the disc and ligaments have torn.
 JOINT_DEFORMATION_LIMIT = 10.0e-3
 #: Lowest intra-abdominal pressure (Pa, gauge): vacuum, one standard atmosphere below ambient.

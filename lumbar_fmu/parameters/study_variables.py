@@ -1,4 +1,4 @@
-"""The sensitivity study's 28 variables (brief section 10, ``data/sensitivity_ranges.csv``).
+"""The sensitivity study's 28 variables (Cox, chapter 4; ``data/sensitivity_ranges.csv``).
 
 Every variable's value is an absolute value in the table's units (a CG position in m, a scale
 factor, a stress in Pa). ``model.study_parameters`` turns a set of values into the model's

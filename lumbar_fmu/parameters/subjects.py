@@ -1,4 +1,4 @@
-"""Subjects M50, F50 and F85 as pure-data parameter sets (brief section 6).
+"""Subjects M50, F50 and F85 as pure-data parameter sets (Cox).
 
 A subject is a set of scale factors against the M50 model, read from ``subject_scaling.csv``
 (Cox, Table 8, female/M50 ratios) and ``subjects.csv``. Model assembly (``model.py``) applies them:
@@ -10,7 +10,7 @@ A subject is a set of scale factors against the M50 model, read from ``subject_s
   table, take the ratio of their neighbour L4/L5 and T12/L1);
 - shear stiffness per joint: the endplate-area ratio (same neighbour rule);
 - bending stiffness: the combined Adams ratio;
-- injury risk: the T12/L1 endplate-area ratio scales the force of the M50 Weibull curve (brief 8);
+- injury risk: the T12/L1 endplate-area ratio scales the force of the M50 Weibull curve (Cox);
 - muscles (musculature issue): PCSA ratios and the ischium breadth ratio.
 """
 from __future__ import annotations

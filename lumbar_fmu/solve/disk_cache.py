@@ -5,8 +5,8 @@ and value of the model: ``model_digest``, so any change to a model, in its files
 a new entry) and the studies' optimised activation states.
 
 An entry is found by a hash of its key, in a folder of the package version and the state of its
-sources: the size and modification time of every file of ``lumbar_fmu``, ``seats`` and the shared
-data tables (a ``stat`` per file, 2-3 ms once per process). Folders of other sources beyond the
+sources: the size and modification time of every file of ``lumbar_fmu`` and ``seats``, their data
+tables included (a ``stat`` per file, 2-3 ms once per process). Folders of other sources beyond the
 three most recent are removed when the current one is first made. Entries are written through a
 temporary file and an atomic rename (any number of processes may share the folder); one that
 cannot be read is solved again and rewritten; a folder that cannot be written only means no
@@ -59,9 +59,6 @@ def source_state() -> str:
     package = Path(__file__).resolve().parents[1]
     h = hashlib.sha256(__version__.encode())
     roots = [package, Path(seats.__file__).parent]
-    shared = package.parents[1] / "shared" / "data"
-    if shared.is_dir():
-        roots.append(shared)
     for root in roots:
         for dirpath, dirnames, filenames in os.walk(root):
             dirnames[:] = sorted(d for d in dirnames if d != "__pycache__")

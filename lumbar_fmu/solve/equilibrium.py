@@ -4,7 +4,7 @@ Newton's method with a finite-difference Jacobian of the same force kernel the i
 the equilibrium is exact for the integrated equations (residual forces below 1e-8 N): a run at zero
 input then stays flat from t = 0.
 
-Posture hold (seated occupant). The spine's posture (MyoTorso/brief geometry) is an in-vivo posture
+Posture hold (seated occupant). The spine's posture (MyoTorso/Cox geometry) is an in-vivo posture
 under gravity, which muscles and passive tissue hold. A bare osteoligamentous spine cannot hold an
 18.94 kg torso whose CG sits 4.6 cm anterior of T11 (it flexes by tens of degrees; Crisco and Panjabi
 1992 found the bare lumbar spine buckles under ~90 N). With ``hold_posture`` the vertebral pitches

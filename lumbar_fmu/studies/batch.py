@@ -3,8 +3,8 @@
 A case is a flat dict of inputs:
 
 - ``experiment``: ``seated`` (the occupant on ``pulse``; with a ``seat`` other than rigid the pulse
-  drives the floor) or ``subfailure`` (the study's potted-spine 3 mm sacral displacement, brief
-  section 9, here with the musculature and the IAP unless ``muscles`` is off);
+  drives the floor) or ``subfailure`` (the study's potted-spine 3 mm sacral displacement, Cox,
+  chapter 5, here with the musculature and the IAP unless ``muscles`` is off);
 - ``subject``, ``activation``, ``muscles``, ``iap``; seated: ``backrest`` (default on) and
   ``posture_control`` (default: on with the musculature), as ``experiments.seated.run``;
 - ``pulse`` (a pulse spec; ``{g}`` in it is filled from the case's ``g``), ``pulse_scale``,

@@ -1,4 +1,4 @@
-"""The study's sensitivity analysis (brief section 10): the 28 variables varied jointly over their
+"""The study's sensitivity analysis (Cox, chapter 4): the 28 variables varied jointly over their
 +/-1 SD ranges by Latin hypercube sampling, the sub-failure experiment with muscles and IAP, and per
 response the Pearson correlation with each variable (95 % confidence interval by Fisher's z) and a
 linear metamodel without interactions (least squares on the variables scaled to their ranges).
@@ -21,14 +21,14 @@ from ..parameters.study_variables import StudyVariable, study_variables
 from ..solve.timestep import default_step
 from .execution import DEFAULT_CHUNK, execute
 
-#: the study's findings (brief section 10), checked against the correlations of a run: which
+#: the study's findings (Cox, chapter 4), checked against the correlations of a run: which
 #: variables lead the peak T12/L1 and L5/S1 responses
 FINDINGS = {
     "T12L1": {"response": "T12L1.Fz_peak", "expected": ("ComSF", "PCSASF", "IAPinit"),
               "text": "at T12/L1 the peak depends most on axial stiffness, PCSA and initial IAP"},
     "L5S1": {"response": "L5S1.Fz_peak", "expected": ("BendSF", "ShearSF"),
              "text": "at L5/S1 it depends most on bending and shear stiffness"},
-    # the brief's sentence read literally ("peak IAP ... depends most on axial stiffness, PCSA and
+    # the study's sentence read literally ("peak IAP ... depends most on axial stiffness, PCSA and
     # initial IAP"): the pressure itself
     "IAP": {"response": "iap_peak", "expected": ("ComSF", "PCSASF", "IAPinit"),
             "text": "peak IAP depends most on axial stiffness, PCSA and initial IAP (literal reading)"},
@@ -146,7 +146,7 @@ class SensitivityResult:
 
     def findings(self, top: int = 3) -> dict:
         """Whether the study's findings reproduce: are the expected variables among the ``top``
-        variables by |r| for the peak T12/L1 and L5/S1 responses?"""
+        variables by the size of r for the peak T12/L1 and L5/S1 responses?"""
         out = {}
         for key, f in FINDINGS.items():
             resp = f["response"]

@@ -1,5 +1,5 @@
 """The model against the study (``lumbar-fmu validate``): every experiment of the study that the
-brief gives, each case with the model's value, the study's, a tolerance with its rationale, and
+model re-creates, each case with the model's value, the study's, a tolerance with its rationale, and
 pass or fail. These are validation bands, not the regression net (the golden results pin what the
 model achieves); a miss is reported, never tuned away.
 
@@ -33,7 +33,8 @@ DRI_STEP_G, DRI_STEP_S = 10.0, 0.5
 
 def _sensitivity(progress: bool) -> object:
     with tempfile.TemporaryDirectory(prefix="lumbar_fmu_validate_") as tmp:
-        return sensitivity(44, 1, out=tmp, plots=False, progress=progress)
+        # 44 cases take under a second in this process: a cluster would cost more to start
+        return sensitivity(44, 1, out=tmp, plots=False, progress=progress, scheduler="serial")
 
 
 def _dri_closed_form() -> float:
@@ -94,7 +95,7 @@ class ValidationCase:
 
 _PRED = ("a prediction of the whole model, not a calibration: within 25 % counts as reproduced "
          "(the study's own band for its predictions is not given)")
-_SEED_53 = "Cox, chapter 5.3.2 (issue 13)"
+_COX_53 = "Cox, chapter 5.3.2"
 
 
 def _finding(key: str) -> Callable[[dict], float]:
@@ -111,52 +112,52 @@ def _weibayes(curve: str) -> ValidationCase:
 
 CASES: tuple[ValidationCase, ...] = (
     ValidationCase("sub-failure T12/L1 peak (D = 3 mm)", "potted bare", C.TARGET_SUBFAILURE_PEAK, "N", 0.10,
-                   "the study's calibration tolerance for its own model", "brief section 9 (seed ch. 5)",
+                   "the study's calibration tolerance for its own model", "Cox, chapter 5",
                    ("subfailure",), lambda r: r["subfailure"].t12l1_peak),
     ValidationCase("sub-failure T12/L1 peak time", "potted bare", 0.012, "s", 0.002,
-                   "'peaking near 12 ms' of a 24 ms sin^2 pulse: within 2 ms", "brief section 9",
+                   "'peaking near 12 ms' of a 24 ms sin^2 pulse: within 2 ms", "Cox, chapter 5",
                    ("subfailure",), lambda r: r["subfailure"].t_fz[J_T12L1], absolute=True),
     ValidationCase("sub-failure per-level trend: L5/S1 over T12/L1 peak", "potted bare",
                    C.STUDY_SUBFAILURE_LEVEL_RANGE[1] / C.STUDY_SUBFAILURE_LEVEL_RANGE[0], "1", 0.15,
-                   "'about 930-1200 N', rising from T12/L1 to L5/S1: the ratio within 15 %", "brief section 9",
+                   "'about 930-1200 N', rising from T12/L1 to L5/S1: the ratio within 15 %", "Cox, chapter 5",
                    ("subfailure",), lambda r: r["subfailure"].peak_fz[J_L5S1] / r["subfailure"].t12l1_peak),
     ValidationCase("failure T12/L1 peak", "potted bare", C.TARGET_FAILURE_PEAK, "N", 0.10,
-                   "the study's calibration tolerance", "brief section 9 (seed ch. 5)",
+                   "the study's calibration tolerance", "Cox, chapter 5",
                    ("failure",), lambda r: r["failure"].t12l1_peak),
     ValidationCase("failure strain energy at the peak", "potted bare", C.TARGET_FAILURE_ENERGY, "J", 0.15,
-                   "the brief's +/-15 % band of the energy-force curve at 4809 N", "brief section 9",
+                   "the study's +/-15 % band of the energy-force curve at 4809 N", "Cox, chapter 5",
                    ("failure",), lambda r: r["failure"].energy_at_peak),
     ValidationCase("failure T12/L1 risk", "potted bare", C.TARGET_FAILURE_RISK, "1", 0.05,
                    "the risk of the study's failure load; the force band maps to about +/-0.05",
-                   "brief section 9", ("failure",), lambda r: r["failure"].risk, absolute=True),
+                   "Cox, chapter 5", ("failure",), lambda r: r["failure"].risk, absolute=True),
     ValidationCase("whole model sub-failure T12/L1 peak, M50 relaxed", "potted full", C.STUDY_SUBFAILURE_RELAXED,
-                   "N", 0.25, _PRED, _SEED_53, ("relaxed",), lambda r: r["relaxed"].t12l1_peak),
+                   "N", 0.25, _PRED, _COX_53, ("relaxed",), lambda r: r["relaxed"].t12l1_peak),
     ValidationCase("whole model sub-failure T12/L1 peak, M50 tensed", "potted full", C.STUDY_SUBFAILURE_TENSED,
-                   "N", 0.25, _PRED, _SEED_53, ("tensed",), lambda r: r["tensed"].t12l1_peak),
+                   "N", 0.25, _PRED, _COX_53, ("tensed",), lambda r: r["tensed"].t12l1_peak),
     ValidationCase("whole model sub-failure T12/L1 peak, F85 relaxed", "potted full",
-                   C.STUDY_SUBFAILURE_F85_RELAXED, "N", 0.25, _PRED, _SEED_53, ("F85",),
+                   C.STUDY_SUBFAILURE_F85_RELAXED, "N", 0.25, _PRED, _COX_53, ("F85",),
                    lambda r: r["F85"].t12l1_peak),
     ValidationCase("tensed over relaxed T12/L1 peak, M50", "potted full",
-                   C.STUDY_SUBFAILURE_TENSED / C.STUDY_SUBFAILURE_RELAXED, "1", 0.25, _PRED, _SEED_53,
+                   C.STUDY_SUBFAILURE_TENSED / C.STUDY_SUBFAILURE_RELAXED, "1", 0.25, _PRED, _COX_53,
                    ("relaxed", "tensed"), lambda r: r["tensed"].t12l1_peak / r["relaxed"].t12l1_peak),
     ValidationCase("F85 over M50 relaxed T12/L1 peak", "potted full",
                    C.STUDY_SUBFAILURE_F85_RELAXED / C.STUDY_SUBFAILURE_M50_RELAXED_VS_F85, "1", 0.25, _PRED,
-                   _SEED_53, ("relaxed", "F85"), lambda r: r["F85"].t12l1_peak / r["relaxed"].t12l1_peak),
+                   _COX_53, ("relaxed", "F85"), lambda r: r["F85"].t12l1_peak / r["relaxed"].t12l1_peak),
     ValidationCase("gravity alone, tensed: T12/L1 compression standing", "gravity tensed",
                    C.STUDY_GRAVITY_TENSED_T12L1, "N", 0.10,
-                   "a static state the optimisation sets up (brief section 7): within 10 %",
-                   "Cox, chapter 7 (issue 13)", ("tensed",), lambda r: r["tensed"].fz[0, J_T12L1]),
+                   "a static state the optimisation sets up (Cox, chapter 3): within 10 %",
+                   "Cox, chapter 7", ("tensed",), lambda r: r["tensed"].fz[0, J_T12L1]),
     ValidationCase("sensitivity: T12/L1 peak led by ComSF, PCSASF, IAPinit", "sensitivity", 3.0, "variables",
                    1.0, "how many of the three named variables rank in the top three by |r| (44 LHS cases: "
-                   "|r| is uncertain by about +/-0.3, so one swap is allowed)", "brief section 10",
+                   "|r| is uncertain by about +/-0.3, so one swap is allowed)", "Cox, chapter 4",
                    ("sensitivity",), _finding("T12L1"), absolute=True),
     ValidationCase("sensitivity: L5/S1 peak led by BendSF, ShearSF", "sensitivity", 2.0, "variables", 1.0,
                    "how many of the two named variables rank in the top three by |r|; one may be missed",
-                   "brief section 10", ("sensitivity",), _finding("L5S1"), absolute=True),
+                   "Cox, chapter 4", ("sensitivity",), _finding("L5S1"), absolute=True),
     *(_weibayes(c) for c in ("male_1945", "male_2010", "female_1945", "female_2010")),
     ValidationCase(f"DRIz of a {DRI_STEP_G:g} g step against its closed form", "DRIz", _dri_closed_form(), "1",
                    0.005, "(1 + exp(-zeta pi / sqrt(1 - zeta^2))) A for a step of A g, the reference; the "
-                   "integrator's second-order oscillator within 0.5 %", "brief section 8", ("driz",),
+                   "integrator's second-order oscillator within 0.5 %", "Cox", ("driz",),
                    lambda r: r["driz"]["model"]),
 )
 #: the cases CI runs (``lumbar-fmu validate --quick``): all but the 44-case sensitivity study

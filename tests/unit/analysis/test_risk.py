@@ -1,4 +1,4 @@
-"""Injury risk and criteria (brief section 8) against their closed forms."""
+"""Injury risk and criteria (Cox) against their closed forms."""
 import math
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""The seed study's potted-spine calibration targets (brief section 9)."""
+"""The study's potted-spine calibration targets (Cox, chapter 5)."""
 import numpy as np
 import pytest
 
@@ -40,7 +40,7 @@ def test_the_constants_solve_the_calibration():
 
 
 def test_validation_against_the_study():
-    # the brief's bands (validation, not the regression net): every calibration case passes
+    # the study's bands (validation, not the regression net): every calibration case passes
     from lumbar_fmu.studies.validation import select, validate
 
     names = ["sub-failure T12/L1 peak (D = 3 mm)", "sub-failure T12/L1 peak time", "failure T12/L1 peak",
@@ -48,7 +48,7 @@ def test_validation_against_the_study():
     rows = validate(select(names))
     assert [r["name"] for r in rows] == names
     assert [r["name"] for r in rows if not r["pass"]] == []
-    assert {r["source"].split(" (")[0] for r in rows} == {"brief section 9"}
+    assert {r["source"].split(" (")[0] for r in rows} == {"Cox, chapter 5"}
 
 
 def test_subfailure_every_level_reported_and_loaded(subfailure):
@@ -70,7 +70,7 @@ def test_energy_is_work_of_force_over_displacement(failure):
 
 
 def test_energy_force_curve_within_band(failure):
-    # the seed's energy-force curve: about +/-15 % of 34.5 J at 4809 N; the curve must pass through
+    # the study's energy-force curve: about +/-15 % of 34.5 J at 4809 N; the curve must pass through
     # the band as F crosses 4809 N on the loading branch
     f = failure.fz[:, J_T12L1]
     k = int(np.argmax(f))

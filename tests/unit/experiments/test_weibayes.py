@@ -1,5 +1,5 @@
-"""The Weibayes estimator on synthetic Weibull data, and the full-activation analysis (brief section
-11) against the study's incidence table."""
+"""The Weibayes estimator on synthetic Weibull data, and the full-activation analysis (Cox,
+chapter 6) against the study's incidence table."""
 import math
 
 import numpy as np
@@ -30,20 +30,20 @@ def test_weibayes_recovers_the_scale_of_synthetic_data():
         weibayes([], [100.0], shape)
 
 
-#: the study's Weibayes scales (N), seed Table 15 (brief section 11, risk_weibull.csv)
-SEED_SCALES = {"male_1945": 6340.0, "male_2010": 5873.0, "female_1945": 5851.0, "female_2010": 6127.0}
+#: the study's Weibayes scales (N), Cox, Table 15 (chapter 6, risk_weibull.csv)
+STUDY_SCALES = {"male_1945": 6340.0, "male_2010": 5873.0, "female_1945": 5851.0, "female_2010": 6127.0}
 
 
 def test_weibayes_analysis_against_the_study_table():
     inc = incidence()
-    assert (inc["male"]["fractured"], inc["male"]["n"]) == (359, 1058)  # the brief's raw incidence
+    assert (inc["male"]["fractured"], inc["male"]["n"]) == (359, 1058)  # the study's raw incidence
     assert inc["female"]["fractured"] == 230 and abs(inc["female"]["n"] - 1204) <= 1
     assert inc["all"]["lumbar_fractures"] == 14  # 10 + 4
     j = analysis()
     for name in ("male_1945", "male_2010", "female_1945", "female_2010"):
         c = j["curves"][name]
         assert c["shape"] == 3.199 and c["ci95_N"][0] < c["scale_N"] < c["ci95_N"][1]
-        assert c["seed_scale_N"] == SEED_SCALES[name]  # risk_weibull.csv (seed Table 15)
+        assert c["study_scale_N"] == STUDY_SCALES[name]  # risk_weibull.csv (Cox, Table 15)
     # a population whose muscles were weaker (1939 PCSA) broke at a lower force
     assert j["curves"]["male_1945"]["scale_N"] < j["curves"]["male_2010"]["scale_N"]
 
@@ -69,7 +69,8 @@ def test_tetanus_strength_adds_up_and_explains_the_gap():
     assert p["muscles"] < -p["joint"] < 0.0 and p["iap"] > 0.0
     j = analysis()
     c = j["curves"]["male_2010"]
-    assert c["implied_tetanic_T12L1_N"] == pytest.approx(c["tetanic_T12L1_N"] * SEED_SCALES["male_2010"] / c["scale_N"])
+    implied = c["tetanic_T12L1_N"] * STUDY_SCALES["male_2010"] / c["scale_N"]
+    assert c["implied_tetanic_T12L1_N"] == pytest.approx(implied)
     assert c["pcsa_factor_needed"] > j["pcsa_sf_range"][1]  # outside the study's PCSA range: not applied
 
 

@@ -1,6 +1,6 @@
 """An independent derivation of the planar occupant's equations of motion, for the tests.
 
-Written from the model's physical description (brief sections 2-3, the assembly's documented
+Written from the model's physical description (Cox, the assembly's documented
 element laws), not from the kernels: every body is a sympy.physics.mechanics rigid body in the
 sagittal plane with coordinates (x, z, pitch) of its CG; every element (the seven joints in their
 lower body's tilted joint frame, the postural spring, the abdominal ties, the buttock contacts with

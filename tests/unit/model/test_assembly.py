@@ -31,8 +31,8 @@ def test_the_abdomens_height_changes_no_output():
     assert np.max(np.abs(outs[0][:, L.OUT_IAP] - outs[1][:, L.OUT_IAP])) < 1e-6 * np.max(outs[0][:, L.OUT_IAP])
 
 
-def test_the_upper_torso_sits_where_the_brief_puts_it():
-    # 18.94 kg, 2.7 cm anterior and 45 cm superior of the sacrum CG (brief section 2), lumped into T11
+def test_the_upper_torso_sits_where_the_study_puts_it():
+    # 18.94 kg, 2.7 cm anterior and 45 cm superior of the sacrum CG (Cox), lumped into T11
     m = build_model("M50", "seated")
     t11 = m.q_ref[3 * L.T11:3 * L.T11 + 2]
     torso = t11 + m.opt[L.OPT_TORSO_RX:L.OPT_TORSO_RZ + 1]

@@ -1,4 +1,4 @@
-"""Musculature (brief sections 4-7): Hill element, activation dynamics, moment arms, IAP,
+"""Musculature (Cox, chapter 3): Hill element, activation dynamics, moment arms, IAP,
 activation states and their optimisation."""
 import math
 
@@ -67,8 +67,8 @@ def test_force_length_and_velocity_limits():
     assert hill_force(1.0, -1.5, 1.0, mus) == 0.0            # a muscle never pushes
 
 
-#: first-order activation dynamics, seed Table 5 (brief section 4): 15 ms up, 40 ms down
-TAU_ACT_BRIEF, TAU_DEACT_BRIEF = 0.015, 0.040
+#: first-order activation dynamics, Cox, Table 5: 15 ms up, 40 ms down
+TAU_ACT_STUDY, TAU_DEACT_STUDY = 0.015, 0.040
 
 
 def test_activation_time_constants():
@@ -86,7 +86,7 @@ def test_activation_time_constants():
         rise.append(sim.state.y[IACT])
     t = 0.005 * np.arange(1, 7)
     tau_up = -t / np.log(1.0 - np.array(rise))
-    assert np.allclose(tau_up, TAU_ACT_BRIEF, rtol=1e-9), tau_up
+    assert np.allclose(tau_up, TAU_ACT_STUDY, rtol=1e-9), tau_up
     sim.advance(np.zeros((1, 2)), n_steps=40 * every)
     a1 = sim.state.y[IACT]
     sim.model = model.with_targets(np.zeros(NG))
@@ -95,7 +95,7 @@ def test_activation_time_constants():
         sim.advance(np.zeros((1, 2)), n_steps=every)
         fall.append(sim.state.y[IACT])
     tau_down = -t / np.log(np.array(fall) / a1)
-    assert np.allclose(tau_down, TAU_DEACT_BRIEF, rtol=1e-9), tau_down
+    assert np.allclose(tau_down, TAU_DEACT_STUDY, rtol=1e-9), tau_down
 
 
 def test_moment_arms_about_l3l4():
@@ -138,7 +138,7 @@ def test_relaxed_seated_torso_within_3mm_over_1s():
 
 
 def test_relaxed_model_carries_less_spinal_load_than_bare_spine():
-    # the seed's finding: with IAP and passive tissue the relaxed model carries less compression
+    # the study's finding: with IAP and passive tissue the relaxed model carries less compression
     bare = run("halfsine:10g:100ms", activation="none", muscles=False, iap=False)
     relaxed = run("halfsine:10g:100ms", activation="relaxed")
     assert relaxed.t12l1_peak < bare.t12l1_peak

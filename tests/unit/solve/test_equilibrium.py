@@ -64,7 +64,7 @@ def test_t11t12_carries_the_weight_above_it(subject):
 
 
 def test_unstable_posture_is_reported():
-    # without the postural stiffness and with the brief's 6.77 N m/deg at every level the bare spine
+    # without the postural stiffness and with the study's 6.77 N m/deg at every level the bare spine
     # cannot hold the torso: the solver must say so rather than return a posture
     import dataclasses
 

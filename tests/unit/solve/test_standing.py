@@ -1,4 +1,4 @@
-"""The standing boundary (the activation optimisation's setup, brief section 7) in a dynamic run:
+"""The standing boundary (the activation optimisation's setup, Cox, chapter 3) in a dynamic run:
 sacrum fixed, every other body free, gravity; it starts at its static equilibrium and stays there,
 and a kick to the torso rings down to the same posture."""
 import numpy as np
