@@ -217,6 +217,18 @@ def check_backend(backend: str) -> str:
     return backend
 
 
+def check_platforms(platforms: "tuple[str, ...] | list[str] | None") -> tuple[str, ...]:
+    """The native platforms asked for (``native_build.PLATFORMS``; None: all), refused when unknown."""
+    known = tuple(_native().PLATFORMS)
+    if platforms is None:
+        return known
+    platforms = tuple(dict.fromkeys(platforms))
+    unknown = [p for p in platforms if p not in known]
+    if unknown or not platforms:
+        raise BuildError(f"platforms {', '.join(unknown) or '(none given)'}: accepted {', '.join(known)}")
+    return platforms
+
+
 def _validated(fmu: Path) -> Path:
     problems = validate(fmu)
     if problems:
@@ -270,22 +282,26 @@ def check_fmi_version(backend: str, fmi_version: str) -> str:
     return fmi_version
 
 
-def build_lumbar_spine(out_dir, backend: str = "native", progress=None, fmi_version: str = "2.0") -> Path:
+def build_lumbar_spine(out_dir, backend: str = "native", progress=None, fmi_version: str = "2.0",
+                       platforms: tuple[str, ...] | None = None) -> Path:
     """Write ``LumbarSpine.fmu`` (FMI 2.0) or ``LumbarSpine_fmi3.fmu`` (FMI 3.0, native only) into
-    ``out_dir`` with ``backend`` (``BACKENDS``)."""
+    ``out_dir`` with ``backend`` (``BACKENDS``); native: binaries for ``platforms`` (``PLATFORMS``,
+    default all)."""
     from lumbar_fmu.fmi.variables import lumbar_spine_variables
 
     check_fmi_version(check_backend(backend), fmi_version)
     if backend == "native":
-        _prepare_native_in_parallel(progress or (lambda message: None), seats=())
+        platforms = check_platforms(platforms)
+        _prepare_native_in_parallel(progress or (lambda message: None), seats=(), platforms=platforms)
         return _validated(_native().build_native(native_spec("LumbarSpine"), Path(out_dir), progress,
-                                                 fmi_version=fmi_version))
+                                                 platforms, fmi_version=fmi_version))
     return build_fmu("LumbarSpine", LUMBAR_SPINE_DESCRIPTION, ("lumbar_fmu.fmi.occupant", "OccupantFmuCore",
                                                                "OccupantFmuCore"),
                      Path(out_dir), lumbar_spine_variables(), LUMBAR_SPINE_EXPERIMENT)
 
 
-def build_seat(kind: str, out_dir, backend: str = "native", progress=None, fmi_version: str = "2.0") -> Path:
+def build_seat(kind: str, out_dir, backend: str = "native", progress=None, fmi_version: str = "2.0",
+               platforms: tuple[str, ...] | None = None) -> Path:
     """Write the seat FMU of ``kind`` (``lumbar_fmu.fmi.variables.MODEL_IDENTIFIERS``; FMI 3.0:
     ``<identifier>_fmi3.fmu``) into ``out_dir``."""
     from lumbar_fmu.fmi.variables import MODEL_IDENTIFIERS, seat_variables
@@ -293,23 +309,24 @@ def build_seat(kind: str, out_dir, backend: str = "native", progress=None, fmi_v
     check_fmi_version(check_backend(backend), fmi_version)
     if backend == "native":
         return _validated(_native().build_native(native_spec(kind), Path(out_dir), progress,
-                                                 fmi_version=fmi_version))
+                                                 check_platforms(platforms), fmi_version=fmi_version))
     description, experiment = _seat_description(kind)
     return build_fmu(MODEL_IDENTIFIERS[kind], description, ("lumbar_fmu.fmi.seat", "seat_core",
                                                             f"seat_core({kind!r})"),
                      Path(out_dir), seat_variables(kind), experiment)
 
 
-def build_system(kind: str, out_dir, progress=None, fmi_version: str = "2.0") -> Path:
+def build_system(kind: str, out_dir, progress=None, fmi_version: str = "2.0",
+                 platforms: tuple[str, ...] | None = None) -> Path:
     """Write the seat-plus-occupant FMU of seat ``kind`` (``LumbarSpine<Seat>.fmu``; FMI 3.0:
     ``LumbarSpine<Seat>_fmi3.fmu``), native, into ``out_dir``: the monolithic solve of
     ``run(..., seat=kind)`` behind one FMI interface, the floor acceleration in."""
     check_fmi_version("native", fmi_version)
     return _validated(_native().build_native(native_spec(system_name(kind)), Path(out_dir), progress,
-                                             fmi_version=fmi_version))
+                                             check_platforms(platforms), fmi_version=fmi_version))
 
 
-def prepare_native(jobs: list[tuple[str, str]]) -> None:
+def prepare_native(jobs: list[tuple[str, str]], platforms: tuple[str, ...] | None = None) -> None:
     """Fill the native build's cache: ``jobs`` of (a ``native_spec`` name, ``objects`` or ``data``;
     or ``linker``: zig's C runtimes). ``build_all`` runs this in a second process beside the
     compiles of its own share."""
@@ -317,13 +334,15 @@ def prepare_native(jobs: list[tuple[str, str]]) -> None:
     key = nb.source_hash()
     for name, part in jobs:
         if part == "linker":
-            nb.warm_linker()
-            continue
-        make = nb.engine_objects if part == "objects" else nb.model_data
-        make(native_spec(name), key, lambda message: None)
+            nb.warm_linker(check_platforms(platforms))
+        elif part == "objects":
+            nb.engine_objects(native_spec(name), key, lambda message: None, check_platforms(platforms))
+        else:
+            nb.model_data(native_spec(name), key, lambda message: None)
 
 
-def _prepare_native_in_parallel(say, seats: tuple[str, ...], systems: tuple[str, ...] = ()) -> None:
+def _prepare_native_in_parallel(say, seats: tuple[str, ...], systems: tuple[str, ...] = (),
+                                platforms: tuple[str, ...] | None = None) -> None:
     """Compile the LumbarSpine engine (and half of the seat-plus-occupant ones of ``systems``) here
     while a second process makes the rest of what the native build caches (the model data, zig's C
     runtimes, the engines of ``seats`` and the other systems): two cores, about half the time of a
@@ -338,13 +357,14 @@ def _prepare_native_in_parallel(say, seats: tuple[str, ...], systems: tuple[str,
     side = ([("LumbarSpine", "data")] + [(n, "data") for n in names]
             + [(k, part) for k in seats for part in ("objects", "data")]
             + [(n, "objects") for n in names[len(names) // 2:]])
-    if all(nb.is_cached(native_spec(name), key, part) for name, part in here + side):
+    platforms = check_platforms(platforms)
+    if all(nb.is_cached(native_spec(name), key, part, platforms) for name, part in here + side):
         return
     say("the engines and the model data, in two processes (once per version, then cached)")
     with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:
-        other = pool.submit(_prepare_entry(), [("zig", "linker")] + side)
+        other = pool.submit(_prepare_entry(), [("zig", "linker")] + side, platforms)
         for name, _ in here:
-            nb.engine_objects(native_spec(name), key, say)
+            nb.engine_objects(native_spec(name), key, say, platforms)
         other.result()
 
 
@@ -355,14 +375,15 @@ def _prepare_entry():
     return build.prepare_native
 
 
-def build_all(out_dir, progress=None, backend: str = "native") -> list[Path]:
+def build_all(out_dir, progress=None, backend: str = "native", platforms: tuple[str, ...] | None = None) -> list[Path]:
     """Every FMU of the project: LumbarSpine.fmu, the seat FMUs, their FMI 3.0 twins
     (``*_fmi3.fmu``, native backend), the seat-plus-occupant FMUs (``LumbarSpine<Seat>.fmu`` and
     their twins, native backend: one monolithic solve each), and for each seat the system that
     couples its FMU to LumbarSpine.fmu as an OSP system structure
     (``cosim/<seat>/OspSystemStructure.xml``) and as an SSP 1.0 package (``ssp/LumbarSpine<Seat>.ssp``:
     the FMUs, the connections and the M50 relaxed parameter sets), both from one description
-    (``structure.seat_occupant``). ``progress(message)`` is told of each step."""
+    (``structure.seat_occupant``). Native binaries for ``platforms`` (default all of
+    ``PLATFORMS``). ``progress(message)`` is told of each step."""
     from lumbar_fmu.fmi.structure import seat_occupant
     from seats.parameters import KINDS
 
@@ -370,18 +391,19 @@ def build_all(out_dir, progress=None, backend: str = "native") -> list[Path]:
     out_dir = Path(out_dir)
     native = check_backend(backend) == "native"
     if native:
-        _prepare_native_in_parallel(say, KINDS, KINDS)
+        platforms = check_platforms(platforms)
+        _prepare_native_in_parallel(say, KINDS, KINDS, platforms)
     versions = fmi_versions() if native else ("2.0",)
     paths = []
     for version in versions:
         say(f"LumbarSpine FMU, FMI {version} ({backend})")
-        paths.append(build_lumbar_spine(out_dir, backend, progress, version))
+        paths.append(build_lumbar_spine(out_dir, backend, progress, version, platforms))
         for k in KINDS:
             say(f"seat FMU: {k}, FMI {version} ({backend})")
-            paths.append(build_seat(k, out_dir, backend, progress, version))
+            paths.append(build_seat(k, out_dir, backend, progress, version, platforms))
         for k in KINDS if native else ():
             say(f"seat-plus-occupant FMU: LumbarSpine on the {k} seat, FMI {version} (native, monolithic)")
-            paths.append(build_system(k, out_dir, progress, version))
+            paths.append(build_system(k, out_dir, progress, version, platforms))
     for k in KINDS:
         system = seat_occupant(k, out_dir, parameters=_system_parameters(k))
         paths.append(system.write_osp(out_dir / "cosim" / k / "OspSystemStructure.xml"))

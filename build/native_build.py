@@ -1,13 +1,14 @@
 """Build logic of the native FMUs: the engines compiled ahead of time, linked with the C FMI layer.
 
 For each FMU: the engine's entry points (``lumbar_fmu.fmi.native.*_entries``) are compiled by
-Numba and re-targeted by llvmlite to x86_64 Linux and Windows objects
-(``lumbar_fmu.fmi.native.objects``); ``native/fmi2_native.c`` with a generated ``model.h`` (the
-variable table, the GUID, the messages) is linked with them by ``python -m ziglang cc`` into
-``binaries/linux64/<id>.so`` and ``binaries/win64/<id>.dll``; the model data (every variant the
+Numba and re-targeted by llvmlite to objects for every platform of ``PLATFORMS`` (x86_64 Linux,
+Windows and macOS, aarch64 Linux and macOS: ``lumbar_fmu.fmi.native.objects``);
+``native/fmi2_native.c`` with a generated ``model.h`` (the variable table, the GUID, the messages)
+is linked with them by ``python -m ziglang cc`` into ``binaries/<platform folder>/<id>.so``
+(``.dll``, ``.dylib``; ``BINARY_FOLDERS``); the model data (every variant the
 parameters select) goes to ``resources/<id>.bin``; ``modelDescription.xml`` is written from the
 variable table. Objects and data are cached by a hash of the sources (``cache_folder``), so a
-second build only links. The binaries need libc and libm (Linux) or the C runtime (Windows).
+second build only links. The binaries need libc and libm (Linux), the C runtime (Windows) or libSystem (macOS).
 """
 from __future__ import annotations
 
@@ -33,11 +34,17 @@ NATIVE = HERE / "native"
 C_LAYERS = {"2.0": NATIVE / "fmi2_native.c", "3.0": NATIVE / "fmi3_native.c"}
 C_CORE = NATIVE / "native_core.h"
 FMI_VERSIONS = tuple(C_LAYERS)
-#: platform (the engine objects') -> (zig target, library suffix)
-PLATFORMS = {"linux64": ("x86_64-linux-gnu.2.17", ".so"), "win64": ("x86_64-windows-gnu", ".dll")}
-#: FMI version -> platform -> the FMU's binaries folder (FMI 3.0 names platforms by architecture)
-BINARY_FOLDERS = {"2.0": {"linux64": "linux64", "win64": "win64"},
-                  "3.0": {"linux64": "x86_64-linux", "win64": "x86_64-windows"}}
+#: platform (the engine objects') -> (zig target, library suffix): glibc 2.17 on Linux, macOS 10.13
+#: (x86_64) and 11.0 (Apple silicon) and libSystem alone on macOS
+PLATFORMS = {"linux64": ("x86_64-linux-gnu.2.17", ".so"), "win64": ("x86_64-windows-gnu", ".dll"),
+             "darwin64": ("x86_64-macos.10.13", ".dylib"), "aarch64-linux": ("aarch64-linux-gnu.2.17", ".so"),
+             "aarch64-darwin": ("aarch64-macos.11.0", ".dylib")}
+#: FMI version -> platform -> the FMU's binaries folder. FMI 3.0 names every platform by its tuple;
+#: FMI 2.0.4 keeps linux64, win64 and darwin64 for x86_64 and takes FMI 3.0's tuples for the others
+BINARY_FOLDERS = {"2.0": {"linux64": "linux64", "win64": "win64", "darwin64": "darwin64",
+                          "aarch64-linux": "aarch64-linux", "aarch64-darwin": "aarch64-darwin"},
+                  "3.0": {"linux64": "x86_64-linux", "win64": "x86_64-windows", "darwin64": "x86_64-darwin",
+                          "aarch64-linux": "aarch64-linux", "aarch64-darwin": "aarch64-darwin"}}
 #: the log categories of every native FMU, in the order of the FMI statuses they log (OK = 0 is
 #: information): one list for the C layer (model.h) and both model descriptions
 LOG_CATEGORIES = (
@@ -107,34 +114,38 @@ def cache_folder() -> Path:
     return cache_root() / "native"
 
 
-def is_cached(fmu: NativeFmu, key: str, part: str) -> bool:
+def is_cached(fmu: NativeFmu, key: str, part: str, platforms=tuple(PLATFORMS)) -> bool:
     """Whether the cache holds ``part`` (``objects`` or ``data``) of ``fmu`` for sources ``key``."""
     folder = cache_folder() / key / fmu.model
-    return (folder / ("objects-complete" if part == "objects" else f"{fmu.model}.bin")).is_file()
+    if part == "objects":
+        return all((folder / f"objects-{p}-complete").is_file() for p in platforms)
+    return (folder / f"{fmu.model}.bin").is_file()
 
 
-def engine_objects(fmu: NativeFmu, key: str, say) -> tuple[dict[str, list[Path]], Path]:
-    """The engine's objects per platform and the stubs' C source, from the cache or compiled now."""
-    from lumbar_fmu.fmi.native.objects import TRIPLES, data_symbols, emit_objects, object_count, stub_source
+def engine_objects(fmu: NativeFmu, key: str, say, platforms=tuple(PLATFORMS)) -> dict[str, tuple[list[Path], Path]]:
+    """Per platform, the engine's objects and the C source of their stubs, from the cache or
+    compiled now (the Numba compile once, then llvmlite per platform not yet cached)."""
+    from lumbar_fmu.fmi.native.objects import data_symbols, emit_objects, object_count, stub_source
 
     folder = cache_folder() / key / fmu.model
-    objects = {p: [folder / f"{p}-{i}.o" for i in range(object_count(2))] for p in TRIPLES}
-    stubs, done = folder / "stubs.c", folder / "objects-complete"
-    if done.is_file():
-        return objects, stubs
+    out = {p: ([folder / f"{p}-{i}.o" for i in range(object_count(2, p))], folder / f"stubs-{p}.c")
+           for p in platforms}
+    missing = [p for p in platforms if not (folder / f"objects-{p}-complete").is_file()]
+    if not missing:
+        return out
     folder.mkdir(parents=True, exist_ok=True)
-    say(f"{fmu.model}: compiling the engine for {', '.join(TRIPLES)} (Numba, then llvmlite; once per "
+    say(f"{fmu.model}: compiling the engine for {', '.join(missing)} (Numba, then llvmlite; once per "
         "version, then cached)")
     entries = fmu.entries()
-    external = set()
-    for platform in TRIPLES:
-        blobs, ext = emit_objects(entries, platform)
-        external |= ext
-        for path, blob in zip(objects[platform], blobs, strict=True):
+    data = data_symbols(entries)
+    for platform in missing:
+        blobs, external = emit_objects(entries, platform)
+        objects, stubs = out[platform]
+        for path, blob in zip(objects, blobs, strict=True):
             path.write_bytes(blob)
-    stubs.write_text(stub_source(external, data_symbols(entries)), encoding="utf-8")
-    done.write_text(key, encoding="utf-8")
-    return objects, stubs
+        stubs.write_text(stub_source(external, data), encoding="utf-8")
+        (folder / f"objects-{platform}-complete").write_text(key, encoding="utf-8")
+    return out
 
 
 def model_data(fmu: NativeFmu, key: str, say) -> Path:
@@ -232,20 +243,27 @@ def link(platform: str, sources: list[Path], objects: list[Path], include: list[
     cmd = [sys.executable, "-m", "ziglang", "cc", "-target", target, "-shared", "-O2", "-fvisibility=hidden",
            "-std=c11", "-Wall", "-Wno-unused-command-line-argument"] + [f"-D{d}" for d in defines]
     cmd += [f"-I{p}" for p in include] + [str(s) for s in sources] + [str(o) for o in objects]
-    cmd += ["-o", str(out)] + (["-lm", "-ldl", "-fPIC", "-Wl,--no-undefined"] if platform == "linux64" else [])
+    if target.startswith(("x86_64-linux", "aarch64-linux")):
+        cmd += ["-lm", "-ldl", "-fPIC", "-Wl,--no-undefined"]
+    elif "macos" in target:
+        cmd += ["-fPIC", f"-Wl,-install_name,@rpath/{out.name}"]
+    cmd += ["-o", str(out)]
     run = subprocess.run(cmd, capture_output=True, text=True, cwd=out.parent)
     if run.returncode != 0:
         raise BuildError(f"linking {out.name} for {platform} failed:\n{run.stderr[-4000:]}")
 
 
-def warm_linker() -> None:
+def warm_linker(platforms=tuple(PLATFORMS)) -> None:
     """Link an empty library for every platform: zig builds each target's C runtime once (the
     Windows one takes about a minute on 2 cores) and caches it; ``build_all`` does this in its second
     process while the engine compiles."""
     with tempfile.TemporaryDirectory(prefix="lumbar_fmu_zig_") as tmp:
         src = Path(tmp) / "empty.c"
-        src.write_text("int lumbar_fmu_empty(void) { return 0; }\n", encoding="utf-8")
-        for platform, (_, suffix) in PLATFORMS.items():
+        # one exported symbol: zig's Mach-O linker crashes on a dylib that exports none
+        src.write_text("#ifndef _WIN32\n__attribute__((visibility(\"default\")))\n#endif\n"
+                       "int lumbar_fmu_empty(void) { return 0; }\n", encoding="utf-8")
+        for platform in platforms:
+            suffix = PLATFORMS[platform][1]
             out = Path(tmp) / platform / f"empty{suffix}"
             out.parent.mkdir()
             link(platform, [src], [], [], out)
@@ -404,7 +422,7 @@ def build_native(fmu: NativeFmu, out_dir: Path, progress=None, platforms=tuple(P
 
     say = progress or (lambda message: None)
     key = source_hash()
-    objects, stubs = engine_objects(fmu, key, say)
+    objects = engine_objects(fmu, key, say, platforms)
     data = model_data(fmu, key, say)
     blob = data.read_bytes()
     model_id = identifier(fmu, fmi_version)
@@ -420,7 +438,8 @@ def build_native(fmu: NativeFmu, out_dir: Path, progress=None, platforms=tuple(P
 
         def link_one(platform: str) -> None:
             libs[platform].parent.mkdir()
-            link(platform, [layer, stubs], objects[platform], [tmp, NATIVE, fmi_headers()], libs[platform], defines)
+            objs, stubs = objects[platform]
+            link(platform, [layer, stubs], objs, [tmp, NATIVE, fmi_headers()], libs[platform], defines)
 
         # the platforms' links are separate compiler processes: side by side on two cores
         with ThreadPoolExecutor(max(1, len(platforms))) as pool:

@@ -85,7 +85,8 @@ def cmd_build(a: argparse.Namespace) -> int:
         paths = [build_seat_fmu_ssp(a.ssp_with, a.out, a.map, a.subject, a.activation,
                                     _floats(seat_params(a), "--seat-param"), progress=_progress(a))]
     else:
-        paths = build_all(a.out, progress=_progress(a), backend=a.backend)
+        names = None if a.platforms is None else tuple(n.strip() for n in a.platforms.split(","))
+        paths = build_all(a.out, progress=_progress(a), backend=a.backend, platforms=names)
     from .analysis import report
 
     j = {"fmus": [str(p) for p in paths], "files": [{"path": str(p), "what": report.built(p)} for p in paths]}
@@ -143,8 +144,7 @@ def cmd_seats(a: argparse.Namespace) -> int:
     from .model.assembly import design_occupant_mass
 
     items = {k: describe(k, design_occupant_mass()) for k in KINDS}
-    return _emit(a, {"seats": items, "design_occupant_mass_kg": design_occupant_mass()},
-                 lambda: report.seats(items))
+    return _emit(a, {"seats": items, "design_occupant_mass_kg": design_occupant_mass()}, lambda: report.seats(items))
 
 
 def cmd_cosim(a: argparse.Namespace) -> int:
@@ -272,10 +272,10 @@ def _study_args(q: argparse.ArgumentParser) -> None:
 
 def parser() -> argparse.ArgumentParser:
     """The ``lumbar-fmu`` argument parser."""
+    from .fmi.build import PLATFORMS
     from .fmi.structure import COSIM_STEP, MAX_COSIM_STEP
-
-    p = argparse.ArgumentParser(prog="lumbar-fmu", description="Lumbar spine occupant model for "
-                                "vertical impact: joint loads T11/T12-L5/S1 and injury risk.")
+    p = argparse.ArgumentParser(prog="lumbar-fmu", description="Lumbar spine occupant model for vertical impact: "
+                                "joint loads T11/T12-L5/S1 and injury risk.")
     p.add_argument("--version", action="version", version=f"lumbar-fmu {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
@@ -285,12 +285,13 @@ def parser() -> argparse.ArgumentParser:
     d.add_argument("--json", action="store_true", help="print one JSON object")
     d.set_defaults(func=cmd_demo)
 
-    b = sub.add_parser("build", help="write LumbarSpine.fmu, the seat FMUs, the seat-plus-occupant FMUs "
-                       "(one monolithic solve each), their FMI 3.0 twins, OSP system structures and SSP packages")
+    b = sub.add_parser("build", help="write LumbarSpine.fmu, the seat FMUs, the seat-plus-occupant FMUs (one "
+                       "monolithic solve each), their FMI 3.0 twins, OSP system structures and SSP packages")
     b.add_argument("--out", default=".", help="output folder (default .)")
-    b.add_argument("--backend", choices=("native", "pythonfmu"), default="native",
-                   help="native (default): C FMI layer with the kernels compiled ahead of time, no Python "
-                   "at run time, linux64 and win64; pythonfmu: the FMU embeds the host's Python")
+    b.add_argument("--backend", choices=("native", "pythonfmu"), default="native", help="native (default): C FMI "
+                   "layer, the kernels compiled ahead of time; pythonfmu: the FMU embeds the host's Python")
+    b.add_argument("--platforms", default=None, metavar="P,...", help=f"native binaries for {', '.join(PLATFORMS)} "
+                   "or a comma-separated few of them (default all)")
     b.add_argument("--ssp-with", metavar="SEAT.fmu", default=None,
                    help="write only the SSP package that couples your seat FMU to LumbarSpine.fmu "
                         "(ssp/<seat>LumbarSpine.ssp; LumbarSpine.fmu is built first if --out lacks it)")
@@ -432,8 +433,7 @@ def main(argv: list[str] | None = None) -> int:
     error, 130 interrupted)."""
     args = parser().parse_args(argv)
     if getattr(args, "chunk", None) is not None and args.chunk < 1:
-        print(f"lumbar-fmu {args.command}: error: --chunk {args.chunk}: a chunk is 1 or more cases",
-              file=sys.stderr)
+        print(f"lumbar-fmu {args.command}: error: --chunk {args.chunk}: a chunk is 1 or more cases", file=sys.stderr)
         return 2
     try:
         return args.func(args)

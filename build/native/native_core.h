@@ -51,7 +51,12 @@
 #include <unistd.h>
 #endif
 
+#if defined(__x86_64__) || defined(_M_X64)
+#define ENGINE_V3 1 /* x86_64: a second engine for x86-64-v3, picked by CPUID */
 #include <cpuid.h>
+#else
+#define ENGINE_V3 0 /* aarch64: the baseline engine only */
+#endif
 
 enum { ST_OK, ST_WARNING, ST_DISCARD, ST_ERROR, ST_FATAL }; /* fmi2Status and fmi3Status alike */
 enum { T_REAL, T_INTEGER, T_BOOLEAN };
@@ -102,11 +107,14 @@ static const char *const MODE_NAMES[] = {"?", "instantiated", "initialization", 
    Instance.categories is CATEGORIES[i] */
 #define STATUS_CATEGORIES (((1u << N_CATEGORIES) - 1u) & ~1u) /* every category but logAll */
 
-/* the engine (object code from lumbar_fmu.fmi.native.objects), for any x86-64 and for x86-64-v3 */
+/* the engine (object code from lumbar_fmu.fmi.native.objects): the baseline, and on x86_64 also
+   one for x86-64-v3 */
 extern int32_t engine_init(double *mem);
 extern int32_t engine_step(double *mem, double h);
+#if ENGINE_V3
 extern int32_t engine_init_v3(double *mem);
 extern int32_t engine_step_v3(double *mem, double h);
+#endif
 typedef int32_t (*EngineInit)(double *);
 typedef int32_t (*EngineStep)(double *, double);
 
@@ -315,6 +323,7 @@ static const char *causality_name(int c) {
 }
 
 /* -- the CPU level ----------------------------------------------------------------------------------- */
+#if ENGINE_V3
 /* x86-64-v3: AVX, AVX2, FMA, F16C, MOVBE, BMI1, BMI2, LZCNT, with the YMM state enabled by the OS */
 static int cpu_has_v3(void) {
     unsigned a, b, c, d, lo, hi;
@@ -342,6 +351,13 @@ static void choose_engine(Instance *inst) {
         inst->cpu = "x86-64";
     }
 }
+#else
+static void choose_engine(Instance *inst) {
+    inst->engine_init = engine_init;
+    inst->engine_step = engine_step;
+    inst->cpu = "aarch64";
+}
+#endif
 
 /* -- resources ---------------------------------------------------------------------------------- */
 static int hexval(int ch) {

@@ -1,6 +1,7 @@
 """The tests' plain C FMI host (``native/host.c``): compiled with ``python -m ziglang cc`` for
-Linux and Windows and for FMI 2.0 or 3.0, run on an FMU's binary in a process with an empty
-environment (``env -i``), the Windows one under wine."""
+Linux (x86_64 and aarch64) and Windows and for FMI 2.0 or 3.0, run on an FMU's binary in a process
+with an empty environment (``env -i``), the Windows one under wine, the aarch64 one under Debian's
+qemu-user with Debian's aarch64 glibc (``libc6-arm64-cross``)."""
 from __future__ import annotations
 
 import shutil
@@ -13,10 +14,13 @@ from pathlib import Path
 
 HOST_C = Path(__file__).parent / "native" / "host.c"
 TARGETS = {"linux64": ("x86_64-linux-gnu.2.17", "host", ".so"),
-           "win64": ("x86_64-windows-gnu", "host.exe", ".dll")}
+           "win64": ("x86_64-windows-gnu", "host.exe", ".dll"),
+           "aarch64-linux": ("aarch64-linux-gnu.2.17", "host-aarch64", ".so")}
 #: the binaries folder of each platform per FMI version
-FOLDERS = {"2.0": {"linux64": "linux64", "win64": "win64"},
-           "3.0": {"linux64": "x86_64-linux", "win64": "x86_64-windows"}}
+FOLDERS = {"2.0": {"linux64": "linux64", "win64": "win64", "aarch64-linux": "aarch64-linux"},
+           "3.0": {"linux64": "x86_64-linux", "win64": "x86_64-windows", "aarch64-linux": "aarch64-linux"}}
+#: Debian's aarch64 glibc (libc6-arm64-cross): the loader and libraries qemu runs the host with
+AARCH64_SYSROOT = Path("/usr/aarch64-linux-gnu")
 
 
 def fmi_headers() -> Path:
@@ -31,10 +35,16 @@ def compile_host(platform: str, out_dir: Path, fmi_version: str = "2.0") -> Path
     out = Path(out_dir) / (name if fmi_version == "2.0" else name.replace("host", "host3"))
     cmd = [sys.executable, "-m", "ziglang", "cc", "-target", target, "-O2", "-std=c11", f"-I{fmi_headers()}",
            str(HOST_C), "-o", str(out)] + ([] if fmi_version == "2.0" else ["-DFMI3"])
-    if platform == "linux64":
+    if platform != "win64":
         cmd += ["-ldl", "-lm", "-D_POSIX_C_SOURCE=200809L"]
     subprocess.run(cmd, check=True, capture_output=True, cwd=out_dir)
     return out
+
+
+def qemu_aarch64() -> str | None:
+    """qemu's aarch64 user-mode emulator, if it and an aarch64 glibc to run under it are installed."""
+    qemu = shutil.which("qemu-aarch64") or shutil.which("qemu-aarch64-static")
+    return qemu if qemu and (AARCH64_SYSROOT / "lib" / "ld-linux-aarch64.so.1").exists() else None
 
 
 def wine() -> str | None:
@@ -105,6 +115,10 @@ def run_host(host: Path, library: Path, script: list[str], tmp: Path, timeout: f
         env = {"WINEDEBUG": "-all", "HOME": str(tmp), "WINEPREFIX": str(Path(tmp) / "wineprefix"),
                "PATH": "/usr/bin:/bin", **extra}
         cmd = [wine(), str(host), str(library), str(path)]
+    elif host.name.startswith("host-aarch64") or host.name.startswith("host3-aarch64"):
+        env = {}
+        cmd = ["/usr/bin/env", "-i", *[f"{k}={v}" for k, v in extra.items()], qemu_aarch64(), "-L",
+               str(AARCH64_SYSROOT), str(host), str(library), str(path)]
     else:
         env = {}
         memcheck = [shutil.which("valgrind") or "valgrind", "--leak-check=full", "--show-leak-kinds=definite",
