@@ -97,6 +97,10 @@ def test_macos_dylibs_are_well_formed_need_libsystem_alone_and_export_fmi_only(f
     cpu = lief.MachO.Header.CPU_TYPE
     assert binary.header.cpu_type == (cpu.X86_64 if platform == "darwin64" else cpu.ARM64)
     assert binary.header.file_type == lief.MachO.Header.FILE_TYPE.DYLIB
+    if platform == "aarch64-darwin":  # Apple silicon loads signed code only: zig signs it ad hoc
+        assert binary.has_code_signature and list(binary.build_version.minos) == [11, 0, 0]
+    else:
+        assert list(binary.version_min.version) == [10, 13, 0]
     loads = [c.name for c in binary.commands if c.command == lief.MachO.LoadCommand.TYPE.LOAD_DYLIB]
     assert loads == ["/usr/lib/libSystem.B.dylib"], loads
     exported = {s.name for s in binary.exported_symbols}
