@@ -154,3 +154,22 @@ def test_engine_objects_are_faithful_retargetings_of_the_linux_ones(fmu_dir, mod
         for a, b in zip(entries[linux_name], entries[mac_name]):
             pools = constants(a)
             assert ".rodata.cst8" in pools and constants(b) == pools, (linux_name, mac_name)
+
+
+def test_build_for_chosen_platforms_writes_those_alone(tmp_path):
+    from lumbar_fmu import build_seat
+
+    fmu = build_seat("rigid", tmp_path, platforms=("aarch64-linux", "darwin64"))
+    folders = {n.split("/")[1] for n in zipfile.ZipFile(fmu).namelist() if n.startswith("binaries/")}
+    assert folders == {"aarch64-linux", "darwin64"}
+    assert validate_fmu(str(fmu)) == []
+
+
+def test_build_refuses_an_unknown_platform_with_the_accepted_ones(tmp_path, cli_env):
+    import subprocess
+    import sys
+
+    p = subprocess.run([sys.executable, "-m", "lumbar_fmu.cli", "build", "--out", str(tmp_path), "--platforms",
+                        "linux64,macos"], capture_output=True, text=True, env=cli_env, timeout=300)
+    assert p.returncode == 2 and "macos" in p.stderr and ", ".join(PLATFORMS) in p.stderr, p.stderr
+    assert not list(tmp_path.iterdir())  # refused before anything was written
