@@ -265,7 +265,7 @@ def _study_args(q: argparse.ArgumentParser) -> None:
                    help="a running Dask scheduler (tcp://host:8786); default a LocalCluster here")
     q.add_argument("--workers", type=int, default=None, help="LocalCluster workers (default: cores)")
     q.add_argument("--serial", action="store_true", help="run in this process, without Dask")
-    q.add_argument("--chunk", type=int, default=None, help="cases per task and per Parquet part (default 100)")
+    q.add_argument("--chunk", type=int, default=None, help="cases per task and per Parquet part (default 96)")
     q.add_argument("--no-plots", action="store_true", help="write no plots")
     q.add_argument("--json", action="store_true", help="print one JSON object")
 

@@ -85,25 +85,36 @@ def stroke_update(sp: np.ndarray, s: float, p: float) -> tuple[float, float]:
 
 
 @njit(cache=True, inline="always")
+def drift_values(sp: np.ndarray, s: float, v: float, p: float, e: float, a: float, dt: float) -> tuple:
+    """``pan_drift`` on the state's values (s, v, p, e): returns them after the half kick, the
+    drift and the return mapping, with the half-step velocity last."""
+    h = 0.5 * dt
+    vh = v + h * a
+    s += dt * vh
+    p_new, d_e = stroke_update(sp, s, p)
+    return s, vh + h * a, p_new, e + d_e, vh
+
+
+@njit(cache=True, inline="always")
 def pan_drift(sp: np.ndarray, st: np.ndarray, a: float, dt: float) -> float:
     """First half of a velocity-Verlet step of the seat state ``st`` under the relative pan
     acceleration ``a`` (m/s^2): half kick, drift, the absorber's return mapping. Leaves ``st[ST_V]``
     at the velocity estimate the dampers see at the new position; returns the half-step velocity."""
-    h = 0.5 * dt
-    vh = st[ST_V] + h * a
-    st[ST_S] += dt * vh
-    p_new, d_e = stroke_update(sp, st[ST_S], st[ST_P])
-    st[ST_P] = p_new
-    st[ST_E] += d_e
-    st[ST_V] = vh + h * a
+    st[ST_S], st[ST_V], st[ST_P], st[ST_E], vh = drift_values(sp, st[ST_S], st[ST_V], st[ST_P], st[ST_E], a, dt)
     return vh
 
 
 @njit(cache=True, inline="always")
+def kick_value(vh: float, a: float, dt: float) -> float:
+    """The velocity after the second half of the step, from the half-step one ``vh`` and the new
+    relative acceleration ``a``."""
+    return vh + 0.5 * dt * a
+
+
+@njit(cache=True, inline="always")
 def pan_kick(st: np.ndarray, vh: float, a: float, dt: float) -> None:
-    """Second half of the step: the velocity from the half-step one ``vh`` and the new relative
-    acceleration ``a``."""
-    st[ST_V] = vh + 0.5 * dt * a
+    """Second half of the step (``kick_value``) on the seat state ``st``."""
+    st[ST_V] = kick_value(vh, a, dt)
 
 
 @njit(cache=True, inline="always")

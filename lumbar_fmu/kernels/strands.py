@@ -19,40 +19,100 @@ from .layout import (
     NG, NQ, ST_ABD, ST_BI, ST_BO, ST_DY2, ST_EXTRA, ST_F0, ST_GROUP, ST_INV_L0, ST_INV_VMAX, ST_IX,
     ST_IZ, ST_OX, ST_OZ,
 )
-from .planar import FAST, apply_pair, rotate
+from .planar import FAST, apply_pair, fma, rotate
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
 def _exp_taylor(x: float) -> float:
     """exp(x) for |x| < 0.5: degree-10 Taylor polynomial (relative error < 2e-11)."""
     p = 1.0 / 3628800.0
-    p = 1.0 / 362880.0 + x * p
-    p = 1.0 / 40320.0 + x * p
-    p = 1.0 / 5040.0 + x * p
-    p = 1.0 / 720.0 + x * p
-    p = 1.0 / 120.0 + x * p
-    p = 1.0 / 24.0 + x * p
-    p = 1.0 / 6.0 + x * p
-    p = 0.5 + x * p
-    p = 1.0 + x * p
-    return 1.0 + x * p
+    p = fma(x, p, 1.0 / 362880.0)
+    p = fma(x, p, 1.0 / 40320.0)
+    p = fma(x, p, 1.0 / 5040.0)
+    p = fma(x, p, 1.0 / 720.0)
+    p = fma(x, p, 1.0 / 120.0)
+    p = fma(x, p, 1.0 / 24.0)
+    p = fma(x, p, 1.0 / 6.0)
+    p = fma(x, p, 0.5)
+    p = fma(x, p, 1.0)
+    return fma(x, p, 1.0)
+
+
+#: |x| below which ``exp_near_zero`` takes the polynomial
+POLY_EXP = 8.0
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def exp_poly(x: float) -> float:
+    """exp(x) for |x| < POLY_EXP: the Taylor polynomial for |x| < 0.5, else the polynomial at x/16
+    raised to the 16th power by four squarings (relative error < 1e-9). Branch-free (selects), so
+    that a loop over cases (``lanes``) vectorises it."""
+    small = abs(x) < 0.5
+    y = _exp_taylor(x if small else 0.0625 * x)
+    y16 = y * y
+    y16 *= y16
+    y16 *= y16
+    y16 *= y16
+    return y if small else y16
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
 def exp_near_zero(x: float) -> float:
-    """exp(x), several times cheaper than the libm call: the Taylor polynomial for |x| < 0.5, and
-    for |x| < 8 the polynomial at x/16 raised to the 16th power by four squarings (relative error
-    < 1e-9); libm beyond. Muscle strains stay near 0 in most steps; impacts stretch them further."""
-    ax = abs(x)
-    if ax < 0.5:
-        return _exp_taylor(x)
-    if ax < 8.0:
-        y = _exp_taylor(0.0625 * x)
-        y *= y
-        y *= y
-        y *= y
-        return y * y
+    """exp(x), several times cheaper than the libm call: ``exp_poly`` for |x| < POLY_EXP, libm
+    beyond. Muscle strains stay near 0 in most steps; impacts stretch them further."""
+    if abs(x) < POLY_EXP:
+        return exp_poly(x)
     return math.exp(x)
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def strand_active(l_rel: float, v_rel: float, a: float, inv_sk: float, fvml: float, inv_fvsh: float,
+                  damp: float, exact: bool, small: bool) -> float:
+    """The active and damping part of ``strand_tension``: a f_l f_v + d v~. ``exact``: f_l by
+    ``exp_near_zero``; else by ``exp_poly``, or, with ``small`` (the caller knows |x| < 0.5),
+    by its polynomial alone (the same value). f_v as one division of the branch's numerator by
+    its denominator."""
+    x = (l_rel - 1.0) * inv_sk
+    e = -x * x
+    fl = exp_near_zero(e) if exact else (_exp_taylor(e) if small else exp_poly(e))
+    shortening = v_rel < 0.0
+    num = (1.0 + v_rel) if shortening else (1.0 + fvml * v_rel * inv_fvsh)
+    den = (1.0 - v_rel * inv_fvsh) if shortening else (1.0 + v_rel * inv_fvsh)
+    fv = num / den
+    if v_rel <= -1.0:
+        fv = 0.0
+    return a * fl * fv + damp * v_rel
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def strand_passive(l_rel: float, kpe_e0: float, inv_pe: float, exact: bool) -> float:
+    """The passive part of ``strand_tension`` (taken where l~ > 1), in F0."""
+    e = kpe_e0 * (l_rel - 1.0)
+    return ((exp_near_zero(e) if exact else exp_poly(e)) - 1.0) * inv_pe
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def strand_tension(l_rel: float, v_rel: float, a: float, inv_sk: float, fvml: float, inv_fvsh: float,
+                   kpe_e0: float, inv_pe: float, damp: float) -> float:
+    """Tension of a strand in units of F0 (>= 0) at relative length ``l_rel`` and lengthening
+    rate ``v_rel``, activation ``a`` (the ``mus`` shape parameters, inverted where the kernel
+    divides). The fast form of ``hill_force``; ``lane_dynamics`` sums the same parts for many
+    cases at once."""
+    f = strand_active(l_rel, v_rel, a, inv_sk, fvml, inv_fvsh, damp, True, False)
+    if l_rel > 1.0:
+        f += strand_passive(l_rel, kpe_e0, inv_pe, True)
+    if f < 0.0:  # (NaN passes, for the valid-range check)
+        f = 0.0
+    return f
+
+
+@njit(cache=True, inline="always", fastmath=FAST)
+def strand_exp_args(l_rel: float, inv_sk: float, kpe_e0: float) -> float:
+    """The largest magnitude of the arguments ``strand_tension`` gives its ``exp``."""
+    x = (l_rel - 1.0) * inv_sk
+    m = x * x
+    p = abs(kpe_e0 * (l_rel - 1.0))
+    return p if l_rel > 1.0 and p > m else m
 
 
 @njit(cache=True, inline="always", fastmath=FAST)
@@ -122,22 +182,12 @@ def apply_strands(q: np.ndarray, v: np.ndarray, work: np.ndarray, strands: np.nd
         wi = v[3 * bi + 2]
         ddx = v[3 * bi] + wi * riz - v[3 * bo] - wo * roz
         ddz = v[3 * bi + 1] - wi * rix - v[3 * bo + 1] + wo * rox
-        l3 = math.sqrt(dx * dx + dz * dz + strands[k, ST_DY2])
+        l3 = math.sqrt(fma(dx, dx, fma(dz, dz, strands[k, ST_DY2])))
         inv_l3 = 1.0 / l3
         l_rel = (l3 + strands[k, ST_EXTRA]) * strands[k, ST_INV_L0]
-        v_rel = (dx * ddx + dz * ddz) * inv_l3 * strands[k, ST_INV_VMAX]
+        v_rel = fma(dx, ddx, dz * ddz) * inv_l3 * strands[k, ST_INV_VMAX]
         g = int(strands[k, ST_GROUP])
-        x = (l_rel - 1.0) * inv_sk
-        fl = exp_near_zero(-x * x)
-        if v_rel < 0.0:
-            fv = (1.0 + v_rel) / (1.0 - v_rel * inv_fvsh) if v_rel > -1.0 else 0.0
-        else:
-            fv = (1.0 + fvml * v_rel * inv_fvsh) / (1.0 + v_rel * inv_fvsh)
-        f = act[g] * fl * fv + damp * v_rel
-        if l_rel > 1.0:
-            f += (exp_near_zero(kpe_e0 * (l_rel - 1.0)) - 1.0) * inv_pe
-        if f < 0.0:
-            f = 0.0
+        f = strand_tension(l_rel, v_rel, act[g], inv_sk, fvml, inv_fvsh, kpe_e0, inv_pe, damp)
         f *= strands[k, ST_F0]
         cache[NQ + g] += f
         t_abd += f * strands[k, ST_ABD]

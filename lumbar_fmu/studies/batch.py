@@ -49,6 +49,8 @@ from ..parameters.subjects import get_subject
 from ..solve import disk_cache
 from ..solve.cache import cached_simulation
 from ..solve.inputs import input_table
+from ..solve.lanes import LANES, advance_many
+from ..solve.lanes import structure as lane_structure
 from ..solve.simulation import Simulation
 
 __all__ = ["CaseError", "check_case", "check_cases", "run_case", "run_cases"]
@@ -241,17 +243,24 @@ def _make_inputs(c: dict, spec: str, sim: Simulation) -> tuple[np.ndarray, float
     return ain, duration
 
 
-def run_case(case: dict) -> dict:
-    """Responses of one case (see the module docstring)."""
+def _prepare(case: dict) -> tuple:
+    """A case made ready to integrate: (its inputs, its simulation at rest, its input table, the
+    duration)."""
     check_case(case)
     c, seat_params, variables = _split(case)
     sim = _simulation(c, seat_params, variables)
     ain, duration = _inputs(c, sim)
-    status = sim.advance(ain)
+    return c, sim, ain, duration
+
+
+def _responses(c: dict, sim: Simulation, state: object, status: int, duration: float) -> dict:
+    """The responses of a case whose run ended in ``state`` with ``status``; a run that left the
+    valid range raises its ModelRangeError."""
     if status:
+        sim.restore_from(state)
         raise sim.range_error(status)
-    tr = sim.track
-    y = sim.state.y
+    tr = state.track
+    y = state.y
     out: dict = {}
     peaks = track_peaks(tr)
     for name in CONTRACT_JOINTS:
@@ -281,20 +290,69 @@ def run_case(case: dict) -> dict:
     return {k: (float(v) if isinstance(v, (np.floating, float)) else v) for k, v in out.items()}
 
 
+def run_case(case: dict) -> dict:
+    """Responses of one case (see the module docstring), by the single-case integrator."""
+    c, sim, ain, duration = _prepare(case)
+    status = sim.advance(ain)
+    return _responses(c, sim, sim.state, status, duration)
+
+
+#: the fewest cases of one model structure worth a block of lanes (``solve.lanes``): a block costs
+#: about as much as this many cases one by one (benchmarks/bench_lanes.py); fewer run one by one
+MIN_BLOCK = 9
+
+
+def _integrate(ready: list[tuple]) -> list[tuple]:
+    """(status, final state) of each prepared case: side by side (``solve.lanes``) where LANES
+    cases of a structure fill a block, else, and for the rest of a structure's cases that fill
+    less than MIN_BLOCK lanes, one by one."""
+    groups: dict[tuple, list[int]] = {}
+    for i, (_, sim, _, _) in enumerate(ready):
+        groups.setdefault(lane_structure(sim), []).append(i)
+    results: list = [None] * len(ready)
+    side, alone = [], []
+    for idx in groups.values():
+        cut = len(idx) - len(idx) % LANES
+        if len(idx) % LANES >= MIN_BLOCK:
+            cut = len(idx)
+        side += idx[:cut]
+        alone += idx[cut:]
+    if side:
+        for i, r in zip(side, advance_many([ready[i][1] for i in side], [ready[i][2] for i in side])):
+            results[i] = r
+    for i in alone:
+        sim, ain = ready[i][1], ready[i][2]
+        sim.reset()
+        status = sim.advance(ain)
+        results[i] = (status, sim.state.copy())
+    return results
+
+
 def run_cases(cases: list[dict], progress: Callable | None = None) -> object:
     """Run ``cases`` in this process; returns a DataFrame with the inputs and the responses.
-    ``progress``: an optional callable called with the number of cases finished so far."""
+    Cases of one model structure (a sweep's pulses, a sensitivity study's samples) are integrated
+    side by side (``solve.lanes``: the same numbers as ``run_case``, faster). ``progress``: an
+    optional callable called with the number of cases finished so far."""
     pd = require("pandas", "studies")
 
-    rows = []
+    errors: dict[int, str] = {}
+    ready: list[tuple] = []
+    where: list[int] = []
     for i, case in enumerate(cases):
         try:
-            res = run_case(case)
-            err = ""
+            ready.append(_prepare(case))
+            where.append(i)
         except (LumbarFmuError, ValueError, RuntimeError) as exc:  # one bad case must not lose the others
-            res, err = {"status": -1}, f"{type(exc).__name__}: {exc}"
-        rows.append({**case, **res, "error": err})
+            errors[i] = f"{type(exc).__name__}: {exc}"
+    done: dict[int, dict] = {}
+    for i, (c, sim, _, duration), (status, state) in zip(where, ready, _integrate(ready)):
+        try:
+            done[i] = _responses(c, sim, state, status, duration)
+        except (LumbarFmuError, ValueError, RuntimeError) as exc:
+            errors[i] = f"{type(exc).__name__}: {exc}"
+    rows = []
+    for i, case in enumerate(cases):
+        rows.append({**case, **done[i], "error": ""} if i in done else {**case, "status": -1, "error": errors[i]})
         if progress is not None:
             progress(i + 1)
     return pd.DataFrame(rows)
-

@@ -35,8 +35,9 @@ from .batch import check_cases, run_cases
 
 __all__ = ["DEFAULT_CHUNK", "StudyError", "execute", "fingerprint"]
 
-#: cases per chunk: a task of ~0.5 s on one core, so that Dask's per-task cost (~1 ms) stays small
-DEFAULT_CHUNK = 100
+#: cases per chunk: a task of ~0.3 s on one core, so that Dask's per-task cost (~1 ms) stays small,
+#: and six whole blocks of cases side by side (``solve.lanes``: LANES = 16)
+DEFAULT_CHUNK = 96
 
 
 def fingerprint(cases: list[dict]) -> str:
