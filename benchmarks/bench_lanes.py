@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import argparse
 import json
-import time
 
+from bench_core import best
 from lumbar_fmu.studies.batch import _inputs, _simulation, _split
 
 try:
@@ -25,15 +25,6 @@ MODELS = (("seated full", {"experiment": "seated", "pulse": "halfsine:10g:100ms"
           ("seated bare", {"experiment": "seated", "muscles": False, "iap": False, "activation": "none",
                            "pulse": "halfsine:10g:100ms"}),
           ("potted full", {"experiment": "subfailure"}))
-
-
-def best(fn, repeat: int) -> float:
-    ts = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t)
-    return min(ts)
 
 
 def main() -> None:

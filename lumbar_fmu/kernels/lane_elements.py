@@ -21,8 +21,8 @@ from .layout import (
     IP_VREF, IQ, ISEAT, ITIS, MP_DAMP, MP_FVML, MP_INV_FVSH, MP_INV_PE, MP_INV_SK, MP_KPE_E0, NB,
     NG, NMC, NPRONY, NQ, NST, NTS, OPT_BACK_C, OPT_BACK_K, OPT_BACK_MU, OPT_BACK_RX, OPT_BACK_RZ,
     OPT_BACK_X0, OUT_BACK_FN, OUT_BACK_FT, OUT_IAP, OUT_TISSUE, SACRUM, ST_ABD, ST_BI, ST_BO,
-    ST_DY2, ST_EXTRA, ST_F0, ST_GROUP, ST_INV_L0, ST_INV_VMAX, ST_IX, ST_IZ, ST_OX, ST_OZ, T11,
-    TS_AX, TS_AZ, TS_BA, TS_BB, TS_BX, TS_BZ, TS_KINF, TS_L0,
+    ST_DY2, ST_EXTRA, ST_F0, ST_GROUP, ST_INV_L0, ST_INV_VMAX, ST_IX, ST_OX, T11,
+    TS_AX, TS_BA, TS_BB, TS_BX, TS_KINF, TS_L0,
 )
 from .planar import FAST, fma, rotate
 from .strands import POLY_EXP, strand_active, strand_exp_args, strand_passive, strand_tension
@@ -30,6 +30,18 @@ from .strands import POLY_EXP, strand_active, strand_exp_args, strand_passive, s
 from .lane_rows import add_rows, apply_pair_rows, copy_rows, pair_contribution, row
 
 L = LANES
+
+
+@njit(cache=True, inline="always", fastmath=FAST, error_model="numpy")
+def span(P: np.ndarray, K: np.ndarray, ra: int, rb: int, ba: int, bb: int, b: int) -> tuple:
+    """A two-point element of lane ``b`` from body ``ba`` to body ``bb``: the world levers of its
+    two ends (body-frame levers in rows ``ra``, ``ra + 1`` and ``rb``, ``rb + 1`` of P) and the
+    vector from end a to end b (``tissue.column_vector``; the strands' origin-insertion vector)."""
+    rax, raz = rotate(P[ra * L + b], P[(ra + 1) * L + b], K[(K_C + ba) * L + b], K[(K_S + ba) * L + b])
+    rbx, rbz = rotate(P[rb * L + b], P[(rb + 1) * L + b], K[(K_C + bb) * L + b], K[(K_S + bb) * L + b])
+    dx = K[(K_Q + 3 * bb) * L + b] + rbx - K[(K_Q + 3 * ba) * L + b] - rax
+    dz = K[(K_Q + 3 * bb + 1) * L + b] + rbz - K[(K_Q + 3 * ba + 1) * L + b] - raz
+    return rax, raz, rbx, rbz, dx, dz
 
 
 @njit(cache=True, inline="always", fastmath=FAST, error_model="numpy")
@@ -47,12 +59,7 @@ def lane_strands(S: np.ndarray, P: np.ndarray, K: np.ndarray, X: np.ndarray, off
         stretched = 0  # lanes beyond the optimal length (a passive force)
         far = 0  # lanes whose exponentials leave the polynomials' range
         for b in range(L):
-            rox, roz = rotate(P[(r + ST_OX) * L + b], P[(r + ST_OZ) * L + b], K[(K_C + bo) * L + b],
-                              K[(K_S + bo) * L + b])
-            rix, riz = rotate(P[(r + ST_IX) * L + b], P[(r + ST_IZ) * L + b], K[(K_C + bi) * L + b],
-                              K[(K_S + bi) * L + b])
-            dx = K[(K_Q + 3 * bi) * L + b] + rix - K[(K_Q + 3 * bo) * L + b] - rox
-            dz = K[(K_Q + 3 * bi + 1) * L + b] + riz - K[(K_Q + 3 * bo + 1) * L + b] - roz
+            rox, roz, rix, riz, dx, dz = span(P, K, r + ST_OX, r + ST_IX, bo, bi, b)
             wo = K[(K_V + 3 * bo + 2) * L + b]
             wi = K[(K_V + 3 * bi + 2) * L + b]
             ddx = K[(K_V + 3 * bi) * L + b] + wi * riz - K[(K_V + 3 * bo) * L + b] - wo * roz
@@ -128,12 +135,7 @@ def lane_tissue(S: np.ndarray, P: np.ndarray, K: np.ndarray, X: np.ndarray, off:
         bb = row(int(P[(r + TS_BB) * L]))
         kb = row(ITIS + NPRONY * k)
         for b in range(L):
-            rax, raz = rotate(P[(r + TS_AX) * L + b], P[(r + TS_AZ) * L + b], K[(K_C + ba) * L + b],
-                              K[(K_S + ba) * L + b])
-            rbx, rbz = rotate(P[(r + TS_BX) * L + b], P[(r + TS_BZ) * L + b], K[(K_C + bb) * L + b],
-                              K[(K_S + bb) * L + b])
-            dx = K[(K_Q + 3 * bb) * L + b] + rbx - K[(K_Q + 3 * ba) * L + b] - rax
-            dz = K[(K_Q + 3 * bb + 1) * L + b] + rbz - K[(K_Q + 3 * ba + 1) * L + b] - raz
+            rax, raz, rbx, rbz, dx, dz = span(P, K, r + TS_AX, r + TS_BX, ba, bb, b)
             length = math.sqrt(dx * dx + dz * dz)
             f = P[(r + TS_KINF) * L + b] * (length - P[(r + TS_L0) * L + b])
             for i in range(NPRONY):
