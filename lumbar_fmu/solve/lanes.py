@@ -29,7 +29,7 @@ from ..kernels.layout import (
 from ..kernels.tissue import prony_factors
 from ..parameters import constants as C
 from .simulation import CoreState, Simulation
-from seats.parameters import NSP
+from seats.parameters import NSP, SP_KIND
 
 __all__ = ["LANES", "advance_many", "structure"]
 
@@ -47,7 +47,7 @@ def structure(sim: Simulation) -> tuple:
     m = sim.model
     full = m.full
     opt = m.opt
-    return (sim.dt, full, m.seat is None, -1 if m.seat is None else int(m.seat[0]),
+    return (sim.dt, full, m.seat is None, -1 if m.seat is None else int(m.seat[SP_KIND]),
             int(opt[OPT_MODE]), opt[OPT_BACK_ON] != 0.0, full and opt[OPT_CTL_ON] != 0.0,
             m.iap[IP_ON] != 0.0, m.ties.shape, m.cps.shape, m.strands.shape, m.tissue.shape,
             m.ties[:, TI_BODY].tobytes(), m.strands[:, [ST_BO, ST_BI, ST_GROUP]].tobytes(),
